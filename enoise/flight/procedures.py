@@ -1,5 +1,8 @@
 """Flight procedures of the NLR E-NoiSE study (ICAS 2010) as phase machines.
 
+A procedure reads the aircraft it flies and returns actions (section "actions" below) that
+the flight model applies; it never changes the model itself.
+
 Take-off (``TakeoffProcedure``; the study's parametric take-off, issue 3 item 5), phases:
 
 1. ground roll at alpha = theta = 0, take-off flaps and gear down, throttle ``throttle_takeoff``,
@@ -95,132 +98,200 @@ class ControlMode:
     gear_cmd: float = 0.0
 
 
-class TakeoffProcedure:
-    """The study's take-off (module docstring); ``model`` is the F16Model being flown."""
+# ----------------------------------------------------------------------------------------
+# actions: what a procedure asks of the aircraft it flies
+# ----------------------------------------------------------------------------------------
+#
+# A procedure reads the aircraft (its signals, parameters and current control mode) and
+# returns the changes it decides as a list of actions; the flight model applies them in order
+# (:meth:`enoise.flight.simulation.F16Model.apply`).  The procedure thus holds only its phase
+# logic and never changes the model's state itself.
 
-    def __init__(self, model):
-        self.model = model
+
+@dataclass(frozen=True)
+class SetMode:
+    """Replace the control mode."""
+
+    mode: ControlMode
+
+
+@dataclass(frozen=True)
+class StartRotation:
+    """Start the rotation on the runway at the ground model's rotation rate."""
+
+
+@dataclass(frozen=True)
+class ClampPitch:
+    """End of the rotation: attitude exactly ``theta`` [rad], no pitch rate."""
+
+    theta: float
+
+
+@dataclass(frozen=True)
+class BalanceGroundElevator:
+    """Hold the attitude on the runway with the elevator that balances the pitching moment."""
+
+
+@dataclass(frozen=True)
+class LiftOff:
+    """Gear unloaded: stop the rotation and fly ``mode``, its pitch-attitude hold starting
+    from the elevator that balances the pitching moment at this instant."""
+
+    mode: ControlMode
+
+
+@dataclass(frozen=True)
+class ResetOuterIntegrator:
+    """Zero the outer-loop (CAS or altitude) integrator."""
+
+
+@dataclass(frozen=True)
+class RetrimLevel:
+    """Re-trim for steady level flight at h_final (the study's section 3.1 step 7), after
+    setting ``mode`` (the flap and gear commands of a level-off before the climb CAS)."""
+
+    mode: ControlMode
+
+
+@dataclass(frozen=True)
+class CaptureLevel:
+    """Start the smooth level-off capture from ``mode``: altitude hold from the current
+    flight-path error, the level trim's throttle as feedforward, integrators reset."""
+
+    mode: ControlMode
+
+
+@dataclass(frozen=True)
+class RecordEvent:
+    """Record ``name``: (t, x, h, V_t, V_cas) of the aircraft once the actions before this
+    one are applied, in the procedure's ``events``."""
+
+    name: str
+
+
+Action = (SetMode | StartRotation | ClampPitch | BalanceGroundElevator | LiftOff
+          | ResetOuterIntegrator | RetrimLevel | CaptureLevel | RecordEvent)
+
+
+class TakeoffProcedure:
+    """The study's take-off (module docstring) as a phase machine.
+
+    ``initial_mode(aircraft)`` and ``update(t, aircraft)`` read the F16Model being flown
+    (``signals``, ``params``, ``mode``, ``V_rotate``, ``dVcas_dt``, ``takeoff_flap``) and
+    return the initial control mode and the list of actions of this instant.
+    """
+
+    def __init__(self):
         self.phase = GROUND_ROLL
         self.finished = False
         self.t_level = None
         self.events: dict[str, tuple] = {}
 
-    def initial_mode(self) -> ControlMode:
-        m = self.model
+    def initial_mode(self, aircraft) -> ControlMode:
+        p = aircraft.params
         return ControlMode(ground=True, theta_ref=0.0, throttle_mode="fixed",
-                           throttle=m.params.throttle_takeoff, flap_cmd=m.takeoff_flap,
-                           gear_cmd=1.0, V_ref=m.params.V_cas_climb,
-                           h_ref=m.params.h_final - m.params.h0)
+                           throttle=p.throttle_takeoff, flap_cmd=aircraft.takeoff_flap,
+                           gear_cmd=1.0, V_ref=p.V_cas_climb, h_ref=p.h_final - p.h0)
 
-    def update(self, t: float) -> None:
+    def update(self, t: float, aircraft) -> list[Action]:
         """Phase transitions, checked after every internal integration step."""
-        m = self.model
-        mode = m.mode
-        s = m.signals
-        if self.phase == GROUND_ROLL and s["V_t"] >= m.V_rotate:
-            self._enter(ROTATION, t, replace(mode, rotating=True))
-            m.set_rotation(m.ground_params.rotation_rate)
-        elif self.phase == ROTATION:
-            m.update_ground_elevator()
-            if mode.rotating and s["theta"] >= m.params.theta_climb:
-                m.clamp_pitch(m.params.theta_climb)
-                m.mode = mode = replace(mode, rotating=False)
+        p = aircraft.params
+        mode = aircraft.mode
+        s = aircraft.signals
+        if self.phase == GROUND_ROLL and s["V_t"] >= aircraft.V_rotate:
+            return self._enter(ROTATION, replace(mode, rotating=True)) + [StartRotation()]
+        if self.phase == ROTATION:
+            actions: list[Action] = [BalanceGroundElevator()]
+            if mode.rotating and s["theta"] >= p.theta_climb:
+                mode = replace(mode, rotating=False)
+                actions += [ClampPitch(p.theta_climb), SetMode(mode)]
             if s["normal_force"] <= 0.0:
-                m.lift_off()
-                self._enter(FIRST_CLIMB, t, replace(
-                    m.mode, ground=False, rotating=False, pitch="pah", track_hold=True,
-                    theta_ref=m.params.theta_climb, elevator_0=m.lift_off_elevator))
-        elif self.phase in (FIRST_CLIMB, CLEAN_UP) and self._final_altitude_due(mode):
+                self.phase = FIRST_CLIMB
+                actions += [LiftOff(replace(mode, ground=False, rotating=False, pitch="pah",
+                                            track_hold=True, theta_ref=p.theta_climb)),
+                            RecordEvent(f"phase_{FIRST_CLIMB}")]
+            return actions
+        if self.phase in (FIRST_CLIMB, CLEAN_UP) and self._final_altitude_due(aircraft):
             # final altitude reached before the climb CAS: clean up and level off directly
-            self._level_off(t, replace(mode, flap_cmd=0.0, gear_cmd=0.0))
-        elif self.phase == FIRST_CLIMB:
-            if s["theta"] - s["alpha"] > RETRACT_MARGIN:
-                self._enter(CLEAN_UP, t, replace(mode, flap_cmd=0.0, gear_cmd=0.0))
-            elif self._cas_due():
-                self._enter(CLEAN_UP, t, replace(mode, flap_cmd=0.0, gear_cmd=0.0))
+            return self._level_off(t, replace(mode, flap_cmd=0.0, gear_cmd=0.0), p)
+        if self.phase == FIRST_CLIMB:
+            if s["theta"] - s["alpha"] > RETRACT_MARGIN or self._cas_due(aircraft):
+                return self._enter(CLEAN_UP, replace(mode, flap_cmd=0.0, gear_cmd=0.0))
         elif self.phase == CLEAN_UP:
-            if self._cas_due():
-                g = m.params.gains
-                e = s["V_cas"] - m.params.V_cas_climb
-                theta_0 = s["theta"] - g.k_v * e - g.k_a * m.dVcas_dt
-                m.reset_outer_integrator()
-                self._enter(CAS_CLIMB, t, replace(mode, pitch="cash", theta_0=theta_0,
-                                                  throttle=m.params.throttle_climb))
+            if self._cas_due(aircraft):
+                g = p.gains
+                e = s["V_cas"] - p.V_cas_climb
+                theta_0 = s["theta"] - g.k_v * e - g.k_a * aircraft.dVcas_dt
+                return [ResetOuterIntegrator()] + self._enter(
+                    CAS_CLIMB, replace(mode, pitch="cash", theta_0=theta_0,
+                                       throttle=p.throttle_climb))
         elif self.phase == CAS_CLIMB:
-            if self._final_altitude_due(mode):
-                self._level_off(t, mode)
+            if self._final_altitude_due(aircraft):
+                return self._level_off(t, mode, p)
         elif self.phase == LEVEL_OFF:
             if (abs(s["h"] - mode.h_ref) < LEVEL_HEIGHT_TOLERANCE
                     and abs(s["vh"]) < LEVEL_RATE_TOLERANCE):
                 self.t_level = t
-                self._enter(LEVEL, t, mode)
+                return self._enter(LEVEL, mode)
         elif self.phase == LEVEL:
-            if t - self.t_level >= m.params.level_duration - 1e-9:
+            if t - self.t_level >= p.level_duration - 1e-9:
                 if not self.finished:
                     self.events["finished"] = (t, s["x"], s["h"])
                 self.finished = True
+        return []
 
     @property
     def final_segment(self) -> bool:
         """True in the procedure's final, steady segment (level flight at h_final)."""
         return self.phase == LEVEL
 
-    def _final_altitude_due(self, mode: ControlMode) -> bool:
+    @staticmethod
+    def _final_altitude_due(aircraft) -> bool:
         """Re-trim: the climb has reached h_final; capture: the level-off capture is due."""
-        s = self.model.signals
-        if self.model.params.level_off == "retrim":
-            return s["h"] >= mode.h_ref
-        return altitude_capture_due(s["h"], s["vh"], mode.h_ref, self.model.params.gains)
+        s = aircraft.signals
+        p = aircraft.params
+        h_ref = aircraft.mode.h_ref
+        if p.level_off == "retrim":
+            return s["h"] >= h_ref
+        return altitude_capture_due(s["h"], s["vh"], h_ref, p.gains)
 
-    def _level_off(self, t: float, mode: ControlMode) -> None:
+    def _level_off(self, t: float, mode: ControlMode, params) -> list[Action]:
         """Re-trim for level flight at h_final (phase 7) or start the smooth capture (phase 6)."""
-        m = self.model
-        if m.params.level_off == "retrim":
+        if params.level_off == "retrim":
             self.t_level = t
-            m.mode = mode  # flap/gear commands of a direct level-off before the climb CAS
-            self._enter(LEVEL, t, m.retrim_level())
-            return
-        s = m.signals
-        throttle_0 = m.level_trim_throttle()
-        gamma_cmd, gamma = m.flight_path_errors(mode.h_ref)
-        theta_0 = s["theta"] - m.params.gains.k_gamma * (gamma_cmd - gamma)
-        m.reset_outer_integrator()
-        m.reset_throttle_integrator()
-        self._enter(LEVEL_OFF, t, replace(mode, pitch="alt", theta_0=theta_0,
-                                          throttle_mode=m.auto_throttle_mode,
-                                          throttle=throttle_0))
-        m.update_feedforward()
+            self.phase = LEVEL
+            return [RetrimLevel(mode), RecordEvent(f"phase_{LEVEL}")]
+        self.phase = LEVEL_OFF
+        return [RecordEvent(f"phase_{LEVEL_OFF}"), CaptureLevel(mode)]
 
-    def _cas_due(self) -> bool:
+    @staticmethod
+    def _cas_due(aircraft) -> bool:
         """CAS capture: V_cas + tau dV_cas/dt >= V_ref, tau the CASH loop's lead time."""
-        m = self.model
-        tau = cas_capture_lead(m.params.gains)
-        return m.signals["V_cas"] + tau * max(m.dVcas_dt, 0.0) >= m.params.V_cas_climb
+        p = aircraft.params
+        tau = cas_capture_lead(p.gains)
+        return aircraft.signals["V_cas"] + tau * max(aircraft.dVcas_dt, 0.0) >= p.V_cas_climb
 
-    def _enter(self, phase: int, t: float, mode: ControlMode) -> None:
-        s = self.model.signals
-        self.events[f"phase_{phase}"] = (t, s["x"], s["h"], s["V_t"], s["V_cas"])
+    def _enter(self, phase: int, mode: ControlMode) -> list[Action]:
         self.phase = phase
-        self.model.mode = mode
+        return [RecordEvent(f"phase_{phase}"), SetMode(mode)]
 
 
 class SteadyProcedure:
     """Level or turning flight held from a trim (module docstring)."""
 
-    def __init__(self, model):
-        self.model = model
+    def __init__(self):
         self.phase = 1
         self.finished = False
         self.events: dict[str, tuple] = {}
 
-    def initial_mode(self) -> ControlMode:
-        m = self.model
-        tr = m.trim
+    @staticmethod
+    def initial_mode(aircraft) -> ControlMode:
+        tr = aircraft.trim
+        auto = aircraft.auto_throttle_mode
         return ControlMode(ground=False, pitch="alt", theta_ref=tr.theta, theta_0=tr.theta,
                            elevator_0=tr.elevator, aileron_0=tr.aileron, rudder_0=tr.rudder,
-                           V_ref=tr.V_cas, h_ref=m.params.h0,
-                           throttle_mode="auto" if m.auto_throttle_mode == "auto_ff"
-                           else m.auto_throttle_mode,
+                           V_ref=tr.V_cas, h_ref=aircraft.params.h0,
+                           throttle_mode="auto" if auto == "auto_ff" else auto,
                            throttle=tr.throttle, phi_ref=tr.phi, beta_ref=tr.beta,
                            track_hold=tr.a_c == 0.0,
                            turn_rate=tr.turn_rate if tr.a_c > 0.0 else None,
@@ -229,5 +300,5 @@ class SteadyProcedure:
     #: Level and turning flight are steady from the start.
     final_segment = True
 
-    def update(self, t: float) -> None:
-        return None
+    def update(self, t: float, aircraft) -> list[Action]:
+        return []

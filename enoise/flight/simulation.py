@@ -52,6 +52,7 @@ from .equations_of_motion import (N_RIGID, air_relative_velocity, body_to_ned, e
                                   rigid_body_rates, wind_angles)
 from .ground import GroundParameters, ground_acceleration
 from .high_lift import FLAP_MAX
+from . import procedures as proc
 from .procedures import (LEVEL_OFF_MODES, ROTATION_SPEED_RATIO, ControlMode, SteadyProcedure,
                          TakeoffProcedure)
 from .trim import (AILERON_LIMIT, ELEVATOR_LIMIT, RUDDER_LIMIT, TrimError, lift_off_speed,
@@ -327,7 +328,7 @@ class F16Model:
             x[I_GEAR] = 1.0
             _, p_s, _, _ = self.air(0.0)
             x[N_FIXED:] = self.vehicle.lef.initial_states(0.0, 0.0, p_s)
-            self.procedure = TakeoffProcedure(self)
+            self.procedure = TakeoffProcedure()
         else:
             alt = params.h0
             if params.procedure == "level":
@@ -351,9 +352,9 @@ class F16Model:
             x[N_FIXED:] = self.vehicle.lef.initial_states(tr.alpha, 0.5 * rho * tr.V_t**2, p_s)
             self.thrust_input = tr.thrust
             self._thrust_slope_at(alt, tr.mach)
-            self.procedure = SteadyProcedure(self)
+            self.procedure = SteadyProcedure()
         self.x = x
-        self.mode: ControlMode = self.procedure.initial_mode()
+        self.mode: ControlMode = self.procedure.initial_mode(self)
         self.signals = self._signals(self.x)
         self._V_cas_prev = self.signals["V_cas"]
         self.update_feedforward()
@@ -431,7 +432,49 @@ class F16Model:
                 f"({self.params.V_cas_climb / KT:.0f} KCAS) is below the clean stall speed "
                 f"{V_s:.1f} m/s ({V_s / KT:.0f} KCAS) at mass {self.airframe.mass:.0f} kg")
 
-    # ------------------------------------------------------------------ procedure hooks
+    # ------------------------------------------------------------------ procedure actions
+    def apply(self, actions) -> None:
+        """Apply a procedure's actions (:mod:`enoise.flight.procedures`) in order."""
+        for action in actions:
+            kind = type(action)
+            if kind is proc.SetMode:
+                self.mode = action.mode
+            elif kind is proc.RecordEvent:
+                s = self.signals
+                self.procedure.events[action.name] = (self.t, s["x"], s["h"], s["V_t"],
+                                                      s["V_cas"])
+            elif kind is proc.StartRotation:
+                self.set_rotation(self.ground_params.rotation_rate)
+            elif kind is proc.ClampPitch:
+                self.clamp_pitch(action.theta)
+            elif kind is proc.BalanceGroundElevator:
+                self.update_ground_elevator()
+            elif kind is proc.LiftOff:
+                self.lift_off()
+                self.mode = replace(action.mode, elevator_0=self.lift_off_elevator)
+            elif kind is proc.ResetOuterIntegrator:
+                self.reset_outer_integrator()
+            elif kind is proc.RetrimLevel:
+                self.mode = action.mode
+                self.retrim_level()
+            elif kind is proc.CaptureLevel:
+                self.capture_level(action.mode)
+            else:
+                raise TypeError(f"unknown procedure action {action!r}")
+
+    def capture_level(self, mode: ControlMode) -> None:
+        """Start the smooth level-off capture (``level_off = "capture"``) from ``mode``:
+        altitude hold with the pitch attitude of the current flight-path error, the level
+        trim's throttle as the auto-throttle's starting point, both integrators reset."""
+        throttle_0 = self.level_trim_throttle()
+        gamma_cmd, gamma = self.flight_path_errors(mode.h_ref)
+        theta_0 = self.signals["theta"] - self.params.gains.k_gamma * (gamma_cmd - gamma)
+        self.reset_outer_integrator()
+        self.reset_throttle_integrator()
+        self.mode = replace(mode, pitch="alt", theta_0=theta_0,
+                            throttle_mode=self.auto_throttle_mode, throttle=throttle_0)
+        self.update_feedforward()
+
     def set_rotation(self, rate: float):
         """Start the rotation on the runway (pitch rate state)."""
         self.x[11] = rate
@@ -841,7 +884,7 @@ class F16Model:
             if not self.mode.ground and self.x[2] < -0.5:
                 raise ModelRangeError(f"the aircraft hit the ground at t = {self.t:.2f} s, "
                                       f"x = {self.x[0]:.0f} m")
-            self.procedure.update(self.t)
+            self.apply(self.procedure.update(self.t, self))
         return self.finished
 
     @property
