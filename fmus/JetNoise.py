@@ -36,23 +36,19 @@ terminate one warning names how many grid receivers and observers were flagged.
 
 import re
 
-from pythonfmu import (Boolean, Fmi2Causality, Fmi2Initial, Fmi2Variability, Integer, Real,
-                       String)
 from pythonfmu.enums import Fmi2Status
 
 # pythonfmu's C++ loader finds the slave class by the text "(Fmi2Slave)": the guarded base
 # class (call-sequence checks, %-escaped logs, safe failure) is imported under that name.
 from enoise_fmi.guard import GuardedSlave as Fmi2Slave
+from enoise_fmi import interfaces
+from enoise_fmi.interfaces import jet_noise as interface
 
 from enoise.errors import EnoiseError
-from enoise.noise.kernel import LEVEL_FLOOR_DB
-from enoise.noise.model import (FAR_FIELD_DISTANCE, JetState, NoiseModel, NoiseParameters,
-                                SourceState)
-from enoise.noise.footprint_completion import LOWEST_LEVEL_OF_INTEREST as DEFAULT_LOWEST_LEVEL
-from enoise.noise.footprint_completion import SEL_TOLERANCE as DEFAULT_SEL_TOLERANCE
+from enoise.noise.model import JetState, NoiseModel, NoiseParameters, SourceState
 from enoise.noise.receivers import Observers, ReceiverGrid
-from enoise.noise.sources import (ENGINE_SOURCES, SOURCE_NAMES, AirframeState, EngineNoiseState,
-                                  FanGeometry, parse_sources)
+from enoise.noise.sources import (ENGINE_SOURCES, AirframeState, EngineNoiseState, FanGeometry,
+                                  parse_sources)
 
 
 def _numbers(name: str, text: str) -> tuple[float, ...]:
@@ -63,83 +59,6 @@ def _numbers(name: str, text: str) -> tuple[float, ...]:
     except ValueError:
         raise EnoiseError(f"{name} = {text!r}: expected comma-separated numbers") from None
 
-N_OBS = 8
-_DEFAULT_OBSERVERS = ((6500.0, 0.0), (2000.0, 450.0), (2000.0, -450.0), (-1000.0, 0.0),
-                      (3000.0, 0.0), (10000.0, 0.0), (6500.0, 1000.0), (6500.0, -1000.0))
-_SOURCE_INPUTS = {
-    "x": ("m", 0.0, "aircraft position along the take-off direction (F16Flight x)"),
-    "y": ("m", 0.0, "aircraft position to the right of the runway axis (F16Flight y)"),
-    "h": ("m", 0.0, "aircraft height above the runway, >= 0 (F16Flight h)"),
-    "vx": ("m/s", 0.0, "earth-frame ground velocity along x (F16Flight vx)"),
-    "vy": ("m/s", 0.0, "earth-frame ground velocity along y (F16Flight vy)"),
-    "vh": ("m/s", 0.0, "earth-frame climb rate (F16Flight vh)"),
-    "phi": ("rad", 0.0, "roll angle, 3-2-1 Euler (F16Flight phi)"),
-    "theta": ("rad", 0.0, "pitch angle, 3-2-1 Euler (F16Flight theta)"),
-    "psi": ("rad", 0.0, "heading from x towards y, 3-2-1 Euler (F16Flight psi)"),
-    "Mach": ("1", 0.0, "flight Mach number (F16Flight Mach)"),
-    "V_t": ("m/s", 0.0, "true airspeed (F16Flight V_t; informative, Mach is used)"),
-    "p_amb": ("Pa", 101325.0, "ambient static pressure at the aircraft (F16Flight p_amb)"),
-    "T_amb": ("K", 288.15, "ambient static temperature at the aircraft (F16Flight T_amb)"),
-    "rho_amb": ("kg/m3", 1.225, "ambient density at the aircraft (F16Flight rho_amb; informative)"),
-}
-_JET_INPUTS = {
-    "jet_velocity": ("m/s", 0.0, "fully expanded jet velocity (F100Engine jet_velocity)"),
-    "jet_T_total": ("K", 288.15, "jet total temperature (F100Engine jet_T_total)"),
-    "jet_T_static": ("K", 288.15, "fully expanded jet static temperature (F100Engine jet_T_static)"),
-    "jet_density": ("kg/m3", 1.225, "fully expanded jet density (F100Engine jet_density)"),
-    "jet_area": ("m2", 0.3, "fully expanded jet area (F100Engine jet_area)"),
-    "jet_Mach": ("1", 0.0, "fully expanded jet Mach number (F100Engine jet_Mach; informative)"),
-    "jet_mass_flow": ("kg/s", 0.0, "jet mass flow (F100Engine jet_mass_flow; informative)"),
-}
-_ENGINE_NOISE_INPUTS = {
-    "fan_mass_flow": ("kg/s", "fan airflow (F100Engine fan_mass_flow)"),
-    "fan_stage_temperature_rise": ("K", "fan stage temperature rise (F100Engine)"),
-    "fan_tip_relative_Mach": ("1", "fan rotor tip relative Mach number (F100Engine)"),
-    "fan_tip_tangential_Mach": ("1", "fan rotor tip tangential Mach number (F100Engine)"),
-    "fan_design_tip_relative_Mach": ("1", "fan tip relative Mach number at the design point (F100Engine)"),
-    "fan_shaft_speed": ("rad/s", "fan shaft speed (F100Engine)"),
-    "combustor_mass_flow": ("kg/s", "combustor inlet mass flow (F100Engine)"),
-    "combustor_T_in": ("K", "combustor inlet total temperature (F100Engine)"),
-    "combustor_T_out": ("K", "combustor exit total temperature (F100Engine)"),
-    "combustor_pressure": ("Pa", "combustor inlet total pressure (F100Engine)"),
-    "turbine_design_temperature_drop": ("K", "design turbine temperature drop (F100Engine)"),
-    "nozzle_design_Mach": ("1", "nozzle design Mach number of A9/A8 (F100Engine)"),
-    "jet_fully_expanded_Mach": ("1", "isentropic fully expanded jet Mach number (F100Engine)"),
-}
-_AIRFRAME_INPUTS = {
-    "flap": ("rad", "trailing-edge flap deflection (F16Flight flap)"),
-    "gear": ("1", "landing-gear position 0 up .. 1 down (F16Flight gear)"),
-}
-_OBS_OUTPUTS = {
-    "LA": "A-weighted level arriving at the observer at the end of the step",
-    "LA_max": "maximum A-weighted level of the sound received so far",
-    "SEL": "sound exposure level of the sound received so far",
-    "OASPL": "unweighted overall sound pressure level arriving at the end of the step",
-}
-
-
-def _units() -> dict:
-    u = {"grid_x_min": "m", "grid_x_max": "m", "grid_y_min": "m", "grid_y_max": "m",
-         "grid_spacing": "m", "receiver_height": "m", "flow_resistivity": "Pa.s/m2",
-         "T_ground": "K", "p_ground": "Pa", "relative_humidity": "%", "f_min": "Hz",
-         "f_max": "Hz", "result_path": "", "source_method": "", "absorption": "",
-         "ground": "", "far_field_distance": "m", "n_day": "1", "n_evening": "1", "n_night": "1",
-         "phase_names": "", "receiver_lines_y": "", "footprint_times": "", "lowest_level": "dB",
-         "sel_tolerance": "dB", "phase": "1", "final_segment": "", "footprint_complete": "",
-         "progress": "1"}
-    for k in range(1, N_OBS + 1):
-        u[f"obs{k}_x"] = "m"
-        u[f"obs{k}_y"] = "m"
-        for name in _OBS_OUTPUTS:
-            u[f"obs{k}_{name}"] = "dB"
-    for name, (unit, _, _) in {**_SOURCE_INPUTS, **_JET_INPUTS}.items():
-        u[name] = unit
-    for name, (unit, _) in {**_ENGINE_NOISE_INPUTS, **_AIRFRAME_INPUTS}.items():
-        u[name] = unit
-    u.update(sources="", fan_blade_count="1", fan_vane_count="1", fan_rotor_stator_spacing="%",
-             fan_inlet_guide_vanes="")
-    return u
-
 
 class JetNoise(Fmi2Slave):
     """Jet mixing noise (Stone / SAE ARP876), propagation and LA, LA_max, SEL on the ground."""
@@ -149,127 +68,11 @@ class JetNoise(Fmi2Slave):
     max_step = 1.0
     description = ("Jet mixing noise with flight effects, ISO 9613-1 absorption, impedance-ground "
                    "reflection, A-weighting: LA(t), LA_max, SEL on a 1.2 m receiver grid")
-    units = _units()
+    units = interfaces.units(interface.variables())
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        par = Fmi2Causality.parameter
-        fixed = Fmi2Variability.fixed
-        self.grid_x_min, self.grid_x_max = -2000.0, 16000.0
-        self.grid_y_min, self.grid_y_max = -4000.0, 4000.0
-        self.grid_spacing = 100.0
-        self.receiver_height = 1.2
-        self.flow_resistivity = 200e3
-        self.T_ground = 288.15
-        self.p_ground = 101325.0
-        self.relative_humidity = 70.0
-        self.f_min, self.f_max = 50.0, 10000.0
-        self.n_day, self.n_evening, self.n_night = 1.0, 0.0, 0.0
-        self.result_path = ""
-        self.source_method = "stone"
-        self.absorption = "iso9613_1"
-        self.ground = True
-        self.far_field_distance = FAR_FIELD_DISTANCE
-        self.phase_names = ";".join(NoiseParameters.__dataclass_fields__["phase_names"].default)
-        self.receiver_lines_y = ""
-        self.footprint_times = ""
-        self.lowest_level = DEFAULT_LOWEST_LEVEL
-        self.sel_tolerance = DEFAULT_SEL_TOLERANCE
-        real_params = {
-            "grid_x_min": "receiver grid: first x line", "grid_x_max": "receiver grid: last x line (> grid_x_min)",
-            "grid_y_min": "receiver grid: first y line", "grid_y_max": "receiver grid: last y line (> grid_y_min)",
-            "grid_spacing": "receiver grid spacing, > 0 (at most 250000 receivers)",
-            "receiver_height": "height of grid receivers and observers above the runway, 0..100 m",
-            "flow_resistivity": "Delany-Bazley effective flow resistivity of the ground (200e3 grass)",
-            "T_ground": "air temperature of the propagation path",
-            "p_ground": "air pressure of the propagation path",
-            "relative_humidity": "relative humidity of the propagation path, 0..100 %",
-            "f_min": "lowest 1/3-octave band centre, >= 50 Hz",
-            "f_max": "highest 1/3-octave band centre, <= 10000 Hz",
-            "n_day": "movements in the day period (12 h) for Lden",
-            "n_evening": "movements in the evening period (4 h) for Lden",
-            "n_night": "movements in the night period (8 h) for Lden",
-            "far_field_distance": ("far-field distance of the jet source model, 1..1000 m (30): "
-                                   "closer receivers are evaluated at it and flagged near_field"),
-            "lowest_level": "lowest level of interest of the footprint-completion test (65 dB(A))",
-            "sel_tolerance": "SEL tolerance of the footprint-completion test (0.1 dB)",
-        }
-        for name, text in real_params.items():
-            self.register_variable(Real(name, causality=par, variability=fixed, description=text))
-        for k, (ox, oy) in enumerate(_DEFAULT_OBSERVERS, start=1):
-            setattr(self, f"obs{k}_x", ox)
-            setattr(self, f"obs{k}_y", oy)
-            self.register_variable(Real(f"obs{k}_x", causality=par, variability=fixed,
-                                        description=f"observer {k} position x"))
-            self.register_variable(Real(f"obs{k}_y", causality=par, variability=fixed,
-                                        description=f"observer {k} position y"))
-        self.register_variable(String("result_path", causality=par, variability=fixed,
-                                      description="result .npz written atomically at terminate ('' = none)"))
-        self.register_variable(String("source_method", causality=par, variability=fixed,
-                                      description="jet mixing method: stone or sae_arp876"))
-        self.sources = ", ".join(SOURCE_NAMES)
-        self.register_variable(String("sources", causality=par, variability=fixed,
-                                      description="noise sources summed, comma-separated: any of "
-                                                  + ", ".join(SOURCE_NAMES)))
-        fan = FanGeometry.f100()
-        self.fan_blade_count, self.fan_vane_count = fan.blade_count, fan.vane_count
-        self.fan_rotor_stator_spacing = fan.rotor_stator_spacing
-        self.fan_inlet_guide_vanes = fan.inlet_guide_vanes
-        self.register_variable(Integer("fan_blade_count", causality=par, variability=fixed,
-                                       description="fan source: first-stage rotor blades (F100 data)"))
-        self.register_variable(Integer("fan_vane_count", causality=par, variability=fixed,
-                                       description="fan source: first-stage stator vanes (F100 data)"))
-        self.register_variable(Real("fan_rotor_stator_spacing", causality=par, variability=fixed,
-                                    description="fan source: rotor-stator spacing, % of rotor chord"))
-        self.register_variable(Boolean("fan_inlet_guide_vanes", causality=par, variability=fixed,
-                                       description="fan source: the fan has inlet guide vanes"))
-        self.register_variable(String("absorption", causality=par, variability=fixed,
-                                      description="atmospheric absorption: iso9613_1, sae_arp866a or none"))
-        self.register_variable(Boolean("ground", causality=par, variability=fixed,
-                                       description="ground reflection on (true) or free field (false)"))
-        for name, text in (("phase_names", "names of flight phases 1, 2, ... separated by ';'"),
-                           ("receiver_lines_y", "y of receiver lines along the grid's x lines, "
-                                                "comma-separated [m] ('' = none)"),
-                           ("footprint_times", "emission times of instantaneous LA footprints, "
-                                               "comma-separated [s] ('' = none)")):
-            self.register_variable(String(name, causality=par, variability=fixed,
-                                          description=text))
-        self.phase = 1
-        self.register_variable(Integer("phase", causality=Fmi2Causality.input,
-                                       variability=Fmi2Variability.discrete,
-                                       description="flight phase number (F16Flight phase)"))
-        self.final_segment = False
-        self.register_variable(Boolean("final_segment", causality=Fmi2Causality.input,
-                                       variability=Fmi2Variability.discrete,
-                                       description="the flight is in its final steady segment "
-                                                   "(F16Flight final_segment)"))
-        self.footprint_complete = False
-        self.register_variable(Boolean("footprint_complete", causality=Fmi2Causality.output,
-                                       variability=Fmi2Variability.discrete,
-                                       initial=Fmi2Initial.exact,
-                                       description="no sound still to come can change the grid's "
-                                                   "LA_max or SEL above lowest_level"))
-        self.progress = 0.0
-        self.register_variable(Real("progress", causality=Fmi2Causality.output,
-                                    variability=Fmi2Variability.continuous,
-                                    initial=Fmi2Initial.exact,
-                                    description="fraction of the grid behind the aircraft "
-                                                "(1 when the footprint is complete)"))
-        for name, (_, start, text) in {**_SOURCE_INPUTS, **_JET_INPUTS}.items():
-            setattr(self, name, start)
-            self.register_variable(Real(name, causality=Fmi2Causality.input,
-                                        variability=Fmi2Variability.continuous, description=text))
-        for name, (_, text) in {**_ENGINE_NOISE_INPUTS, **_AIRFRAME_INPUTS}.items():
-            setattr(self, name, 0.0)
-            self.register_variable(Real(name, causality=Fmi2Causality.input,
-                                        variability=Fmi2Variability.continuous, description=text))
-        for k in range(1, N_OBS + 1):
-            for name, text in _OBS_OUTPUTS.items():
-                setattr(self, f"obs{k}_{name}", LEVEL_FLOOR_DB)
-                self.register_variable(Real(f"obs{k}_{name}", causality=Fmi2Causality.output,
-                                            variability=Fmi2Variability.continuous,
-                                            initial=Fmi2Initial.exact,
-                                            description=f"observer {k}: {text} (-100 = none)"))
+        interfaces.register(self, interface.variables())
         self.model = None
         self._logged = set()
 
@@ -281,8 +84,8 @@ class JetNoise(Fmi2Slave):
     def _parameters(self) -> NoiseParameters:
         grid = ReceiverGrid(self.grid_x_min, self.grid_x_max, self.grid_y_min, self.grid_y_max,
                             self.grid_spacing, self.receiver_height)
-        obs = Observers(tuple(getattr(self, f"obs{k}_x") for k in range(1, N_OBS + 1)),
-                        tuple(getattr(self, f"obs{k}_y") for k in range(1, N_OBS + 1)),
+        obs = Observers(tuple(getattr(self, f"obs{k}_x") for k in range(1, interface.N_OBS + 1)),
+                        tuple(getattr(self, f"obs{k}_y") for k in range(1, interface.N_OBS + 1)),
                         self.receiver_height)
         return NoiseParameters(grid=grid, observers=obs, f_min=self.f_min, f_max=self.f_max,
                                flow_resistivity=self.flow_resistivity, T_ground=self.T_ground,
@@ -321,7 +124,7 @@ class JetNoise(Fmi2Slave):
             jet = JetState(self.jet_velocity, self.jet_T_total, self.jet_T_static,
                            self.jet_density, self.jet_area)
             names = self.model.params.sources
-            engine = (EngineNoiseState(**{n: float(getattr(self, n)) for n in _ENGINE_NOISE_INPUTS})
+            engine = (EngineNoiseState(**{n: float(getattr(self, n)) for n in interface.ENGINE_NOISE_INPUTS})
                       if any(n in ENGINE_SOURCES for n in names) else None)
             airframe = (AirframeState(float(self.flap), float(self.gear))
                         if "airframe" in names else None)
@@ -334,7 +137,7 @@ class JetNoise(Fmi2Slave):
                             bool(self.final_segment), engine, airframe)
         except EnoiseError as exc:
             hint = ""
-            if engine is not None and any(float(getattr(self, n)) == 0.0 for n in _ENGINE_NOISE_INPUTS):
+            if engine is not None and any(float(getattr(self, n)) == 0.0 for n in interface.ENGINE_NOISE_INPUTS):
                 hint = (" (engine noise-state inputs at 0: connect the engine's fan, combustor "
                         "and nozzle outputs, or leave jet_shock, fan, core out of sources)")
             self._fail(f"JetNoise at t = {t_emission:.4f} s: {exc}{hint}")
@@ -344,8 +147,8 @@ class JetNoise(Fmi2Slave):
         self.footprint_complete = bool(self.model.footprint_complete)
         self.progress = self.model.progress(self.x, self.y, self.vx, self.vy)
         out = self.model.observer_levels(t_emission)
-        for k in range(1, N_OBS + 1):
-            for name in _OBS_OUTPUTS:
+        for k in range(1, interface.N_OBS + 1):
+            for name in interface.OBS_OUTPUTS:
                 setattr(self, f"obs{k}_{name}", float(out[name][k - 1]))
         return True
 

@@ -10,71 +10,16 @@ here.
 
 import math
 
-from pythonfmu import (Boolean, Fmi2Causality, Fmi2Initial, Fmi2Variability, Integer, Real,
-                       String)
 from pythonfmu.enums import Fmi2Status
 
 # pythonfmu's C++ loader finds the slave class by the text "(Fmi2Slave)": the guarded base
 # class (call-sequence checks, %-escaped logs, safe failure) is imported under that name.
 from enoise_fmi.guard import GuardedSlave as Fmi2Slave
+from enoise_fmi import interfaces
+from enoise_fmi.interfaces import track_replay as interface
 
 from enoise.errors import EnoiseError, ScenarioError
-from enoise.track import MAX_GAP, RunwayFrame, read_track
-
-_REAL_PARAMETERS = {
-    # name: (unit, default, description)
-    "h0": ("m", 0.0, "runway altitude above mean sea level (the engine's h is h0 + h)"),
-    "dT_isa": ("K", 0.0, "ISA temperature offset for ambient values the track lacks"),
-    "p_sl": ("Pa", 101325.0, "mean-sea-level pressure for ambient values the track lacks"),
-    "wind_10m": ("m/s", 0.0, "headwind at 10 m (power law) for airspeeds the track lacks"),
-    "wind_exponent": ("1", 0.14, "exponent of the power-law wind profile"),
-    "max_gap": ("s", MAX_GAP, "longest accepted gap between two track samples"),
-    "latitude": ("rad", 0.0, "WGS84 tracks: runway threshold latitude (scenario: latitude_deg)"),
-    "longitude": ("rad", 0.0, "WGS84 tracks: runway threshold longitude (scenario: longitude_deg)"),
-    "runway_heading": ("rad", 0.0, "WGS84 tracks: true heading of the take-off direction "
-                                   "(scenario: runway_heading_deg)"),
-}
-
-_OUTPUTS = {
-    "x": ("m", "position along the take-off direction from brake release"),
-    "y": ("m", "position to the right of the take-off direction"),
-    "h": ("m", "height above the runway, >= 0"),
-    "altitude": ("m", "altitude above mean sea level = h0 + h, the engine's h input"),
-    "vx": ("m/s", "ground velocity along x"),
-    "vy": ("m/s", "ground velocity along y"),
-    "vh": ("m/s", "vertical ground velocity (up)"),
-    "V_t": ("m/s", "true airspeed"),
-    "V_cas": ("m/s", "calibrated airspeed"),
-    "Mach": ("1", "flight Mach number"),
-    "phi": ("rad", "bank angle (3-2-1 Euler, body vs x north, y east, -h down)"),
-    "theta": ("rad", "pitch attitude"),
-    "psi": ("rad", "heading from the x axis"),
-    "alpha": ("rad", "angle of attack"),
-    "beta": ("rad", "sideslip angle"),
-    "p": ("rad/s", "body roll rate"),
-    "q": ("rad/s", "body pitch rate"),
-    "r": ("rad/s", "body yaw rate"),
-    "throttle": ("1", "throttle 0..1 (0.77 military, 1.0 full afterburner)"),
-    "thrust_demand": ("N", "thrust demand of the track (or Stevens & Lewis steady thrust at its "
-                           "throttle)"),
-    "thrust_applied": ("N", "the thrust input (engine thrust), recorded only"),
-    "p_amb": ("Pa", "static pressure at the aircraft"),
-    "T_amb": ("K", "static temperature at the aircraft"),
-    "rho_amb": ("kg/m3", "air density at the aircraft"),
-    "wind": ("m/s", "headwind at the aircraft (0: the track's airspeeds are used as given)"),
-    "elevator": ("rad", "elevator deflection"),
-    "aileron": ("rad", "aileron deflection"),
-    "rudder": ("rad", "rudder deflection"),
-    "lef": ("rad", "leading-edge flap deflection"),
-    "flap": ("rad", "trailing-edge flap deflection"),
-    "gear": ("1", "landing-gear position, 1 down, 0 up"),
-}
-_BOOLEAN_OUTPUTS = {
-    "on_ground": "true while the aircraft rolls on the runway",
-    "finished": "true at and after the track's last sample",
-    "final_segment": "the track's final_segment column (false when absent)",
-    "timed_out": "always false (a track has no time limit)",
-}
+from enoise.track import RunwayFrame, read_track
 
 
 class TrackReplay(Fmi2Slave):
@@ -85,40 +30,12 @@ class TrackReplay(Fmi2Slave):
                    "with the F16Flight outputs: position, velocity, attitude, airspeeds, "
                    "ambient state, throttle / thrust demand, phase")
 
-    units = {**{k: v[0] for k, v in _REAL_PARAMETERS.items()}, "track_path": "", "thrust": "N",
-             **{k: v[0] for k, v in _OUTPUTS.items()}, "phase": "1",
-             **{k: "" for k in _BOOLEAN_OUTPUTS}}
+    units = interfaces.units(interface.variables())
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.track = None
-        par, fixed = Fmi2Causality.parameter, Fmi2Variability.fixed
-        self.track_path = ""
-        self.register_variable(String("track_path", causality=par, variability=fixed,
-                                      description="CSV track file (columns: enoise.track)"))
-        for name, (unit, default, text) in _REAL_PARAMETERS.items():
-            setattr(self, name, default)
-            self.register_variable(Real(name, causality=par, variability=fixed,
-                                        description=f"{text} [{unit}]"))
-        self.thrust = 0.0
-        self.register_variable(Real("thrust", causality=Fmi2Causality.input,
-                                    variability=Fmi2Variability.continuous,
-                                    description="installed net thrust from the engine [N]; "
-                                                "recorded as thrust_applied, the track is not "
-                                                "changed by it"))
-        out = Fmi2Causality.output
-        for name, (unit, text) in _OUTPUTS.items():
-            setattr(self, name, 0.0)
-            self.register_variable(Real(name, causality=out, variability=Fmi2Variability.continuous,
-                                        initial=Fmi2Initial.exact, description=f"{text} [{unit}]"))
-        self.phase = 0
-        self.register_variable(Integer("phase", causality=out, variability=Fmi2Variability.discrete,
-                                       initial=Fmi2Initial.exact,
-                                       description="flight segment number of the track"))
-        for name, text in _BOOLEAN_OUTPUTS.items():
-            setattr(self, name, False)
-            self.register_variable(Boolean(name, causality=out, variability=Fmi2Variability.discrete,
-                                           initial=Fmi2Initial.exact, description=text))
+        interfaces.register(self, interface.variables())
 
     def _log(self, text, status):
         self.log(str(text), status)   # the guarded base class escapes '%'
@@ -150,7 +67,7 @@ class TrackReplay(Fmi2Slave):
 
     def _publish(self, t):
         out = self.track.at(t)
-        for name in _OUTPUTS:
+        for name in interface.OUTPUTS:
             if name in out:
                 setattr(self, name, float(out[name]))
         self.thrust_applied = float(self.thrust)

@@ -119,7 +119,7 @@ def test_flyover_through_fmpy_matches_library(jetnoise_fmu, tmp_path):
 
     grid = ReceiverGrid(GRID["grid_x_min"], GRID["grid_x_max"], GRID["grid_y_min"],
                         GRID["grid_y_max"], GRID["grid_spacing"], 1.2)
-    from fmus.JetNoise import _DEFAULT_OBSERVERS
+    from enoise_fmi.interfaces.jet_noise import DEFAULT_OBSERVERS as _DEFAULT_OBSERVERS
     obs = [list(p) for p in _DEFAULT_OBSERVERS]
     obs[0], obs[1] = [0.0, 0.0], [0.0, 500.0]
     lib = NoiseModel(NoiseParameters(grid=grid, observers=Observers(
