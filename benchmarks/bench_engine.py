@@ -2,7 +2,7 @@
 points per second over the envelope grid, the share of converged grid points, and the cost of
 one transient step.
 
-Grid (issue 4 item 4): throttle 0..1 step 0.01 x Mach 0..0.95 step 0.05 x altitude 0..12 km
+Grid: throttle 0..1 step 0.01 x Mach 0..0.95 step 0.05 x altitude 0..12 km
 step 1 km (26,260 points), swept as a serpentine (throttle up/down, then Mach, then altitude)
 so that every solve is warm-started from its neighbour, as in a simulation.  Each grid point
 is a full F100Engine.steady call: the installed and the uninstalled engine (two matches),

@@ -1,13 +1,14 @@
 """Benchmark of the F-16 flight model: real-time factor of the take-off (library model alone and
 F16Flight FMU alone through fmpy) and the cost of one derivative evaluation.
 
-Run:  cd /work/main && /work/venv/bin/python benchmarks/bench_flight.py [--aero hifi|lofi]
+Run:  python benchmarks/bench_flight.py [--aero hifi|lofi]
       [--dt 0.1] [--no-fmu]
 
 Real-time factor = simulated time / wall-clock time of the default take-off (theta 10 deg,
-throttle 0.74, 250 KCAS, 1500 m; table thrust) until ``finished``. Target >= 100 (issue 3
-item 10). The machine is shared, so the figures are medians of ``--repeat`` runs (default
-5), given both as wall-clock time and as CPU time of this process (time.process_time, less
+throttle 0.74, 250 KCAS, 1500 m; table thrust) until ``finished``. Target >= 100 (the flight
+model then takes at most 1 s of wall-clock time per 100 s flown). The machine may be
+shared, so the figures are medians of ``--repeat`` runs (default 5), given both as
+wall-clock time and as CPU time of this process (time.process_time, less
 sensitive to other users' load), with the 1-minute load average before and after.
 """
 

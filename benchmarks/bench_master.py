@@ -1,10 +1,11 @@
 """Per-step master overhead on the demonstration system: our orchestrator vs a bare fmpy loop
 vs Ecos (ecospy).
 
-Run:  /work/venv/bin/python benchmarks/bench_master.py [--steps 2000] [--repeats 7] [--profile]
+Run:  python benchmarks/bench_master.py [--steps 2000] [--repeats 7] [--profile]
 
 What is timed (every measurement in a fresh child process, because loading pythonfmu FMUs
-again and again in one process is fragile, DESIGN.md; medians over the repeats):
+again and again in one process is fragile,
+https://github.com/NTNU-IHB/PythonFMU/issues/213 and /228; medians over the repeats):
 
 * ``floor``   - fmpy, only ``doStep`` of each FMU, no data exchange: the FMUs' own cost;
 * ``bare``    - fmpy ``FMU2Slave`` loop written by hand, Jacobi: ``setReal`` the inputs,

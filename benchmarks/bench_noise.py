@@ -1,4 +1,4 @@
-"""Benchmark of the noise hot path (issue 5 item 6): prints figures, asserts nothing.
+"""Benchmark of the noise hot path: prints figures, asserts nothing.
 
 1. One emission step on an 80 000-receiver grid x 24 bands (50 Hz - 10 kHz), ISO 9613-1
    absorption and Delany-Bazley ground (8 sub-frequencies per band) on, Stone jet source:
@@ -17,7 +17,7 @@
    If the engine run fails, the flight FMU alone (thrust_source = table) gives the
    trajectory and the constant benchmark jet is used; the output says which.
 
-Run:  cd /work/main && /work/venv/bin/python benchmarks/bench_noise.py [--repeats N]
+Run:  python benchmarks/bench_noise.py [--repeats N]
       [--coupled scenarios/takeoff.toml]
 """
 

@@ -1,7 +1,7 @@
 """Wall time of a sweep of take-off cases: local worker processes (1 and 2) against a
 2-worker Dask LocalCluster.
 
-Run:  .venv/bin/python benchmarks/bench_sweep.py [--cases 8] [--spacing 500]
+Run:  python benchmarks/bench_sweep.py [--cases 8] [--spacing 500]
 
 The cases are scenarios/takeoff.toml's procedure with the second-segment KCAS and the climb
 throttle varied (250/300/350/275 KCAS at throttle 0.74, 250 KCAS at 0.40/0.60/0.50/0.70: the

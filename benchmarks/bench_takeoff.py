@@ -13,7 +13,7 @@ Prints:
 4. with ``--sources N``: instead, the simulate() wall time with jet mixing only and with all
    five noise sources (jet mixing, jet shock, fan, core, airframe), N runs each and the medians.
 
-Run:  cd /work/main && /work/venv/bin/python benchmarks/bench_takeoff.py [--scenario F]
+Run:  python benchmarks/bench_takeoff.py [--scenario F]
       [--grid-spacing M] [--no-cli] [--no-cold-build] [--sources N]
 """
 

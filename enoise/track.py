@@ -334,7 +334,8 @@ class Track:
         return float(self.time[-1])
 
     def at(self, t: float) -> dict:
-        """The F16Flight-like outputs (DESIGN.md names, SI) at time ``t`` [s], clamped to the
+        """The F16Flight-like outputs (F16Flight's output names, SI) at time ``t`` [s],
+        clamped to the
         track's time span; ``finished`` is true at and after the last sample."""
         t_c = min(max(float(t), self.t_start), self.t_end)
         out = {}

@@ -1,4 +1,4 @@
-"""F100Engine FMU: F100-PW-220 0-D cycle (DESIGN.md interface contract).
+"""F100Engine FMU: F100-PW-220 0-D cycle.
 
 Thin wrapper of :class:`enoise.engine.engine.F100Engine`.  Parameters ``mode`` ("throttle":
 the throttle input drives the engine; "thrust": the engine finds the throttle whose installed

@@ -1,4 +1,4 @@
-"""JetNoise FMU: aircraft noise on a ground receiver grid and at 8 observers (DESIGN.md).
+"""JetNoise FMU: aircraft noise on a ground receiver grid and at 8 observers.
 
 Thin wrapper of :class:`enoise.noise.model.NoiseModel`: parameters -> NoiseParameters at
 exit_initialization_mode, inputs (F16Flight and F100Engine outputs, by their names) ->

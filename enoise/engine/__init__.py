@@ -1,4 +1,4 @@
-"""F100-PW-220 0-D cycle: twin-spool mixed-flow afterburning turbofan (issue 4).
+"""F100-PW-220 0-D cycle: twin-spool mixed-flow afterburning turbofan.
 
 One component per module, stacked station by station (W, Pt, Tt, FAR):
 gas_properties (Walsh & Fletcher F3.23 polynomials, h and s), inlet (ram, MIL-E-5008B),

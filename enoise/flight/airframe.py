@@ -7,7 +7,8 @@ S = 300 ft^2, b = 30 ft, cbar = 11.32 ft, reference c.g. 0.35 cbar).
 
 Inertia treatment (documented choice)
 -------------------------------------
-The project's default mass is 11 190 kg (DESIGN.md), heavier than the book's 20 500 lbf
+The project's default mass is 11 190 kg (the NLR E-NoiSE study's take-off mass),
+heavier than the book's 20 500 lbf
 (9 298.6 kg). With ``inertia="scaled"`` (default) every moment and product of inertia is
 multiplied by ``mass / BOOK_MASS``, i.e. the radii of gyration of the book are kept. This is
 the usual first-order correction when extra mass (internal fuel, stores) is distributed like
@@ -30,7 +31,7 @@ LBF = 4.4482216152605
 G0 = 9.80665
 #: Book weight 20 500 lbf as a mass [kg] (Stevens & Lewis Table 3.5-1).
 BOOK_MASS = 20500.0 * LBF / G0
-#: Project default mass [kg] (DESIGN.md, the NLR E-NoiSE study's take-off mass).
+#: Project default mass [kg] (the NLR E-NoiSE study's take-off mass).
 DEFAULT_MASS = 11190.0
 #: Default c.g. position [fraction of cbar]. 0.30 cbar is the position used in the
 #: University of Minnesota F-16 model's trim examples (stable static margin); the aero

@@ -1,6 +1,6 @@
 """6-DOF rigid-body equations of motion over a flat, non-rotating earth, quaternion attitude.
 
-Frames (DESIGN.md): earth frame x along the take-off direction (= local "north"), y to the
+Frames: earth frame x along the take-off direction (= local "north"), y to the
 right (= "east"), h up (= -down); body frame x forward, y right, z down.
 
 Rigid-body state (13): ``x, y, h`` [m], ``u, v, w`` [m/s] (body components of the velocity

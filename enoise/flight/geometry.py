@@ -8,8 +8,8 @@ and of the University of Minnesota F-16 model.  The same numbers are in NASA's D
 F16_inertia.dml (as reported by a public analysis of NASA TM-2015-218675's S-119 files).
 
 The book's inertia belongs to its 20 500 lbf (9299 kg) aircraft.  The project default mass
-is 11 190 kg (DESIGN.md); whether the inertia is scaled with mass is the dynamics
-engineer's choice (documented there); the values here are the book's, converted exactly.
+is 11 190 kg; whether the inertia is scaled with mass is chosen in airframe.py
+(documented there); the values here are the book's, converted exactly.
 """
 
 from __future__ import annotations

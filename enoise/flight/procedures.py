@@ -1,6 +1,6 @@
 """Flight procedures of the NLR E-NoiSE study (ICAS 2010) as phase machines.
 
-Take-off (``TakeoffProcedure``; the study's parametric take-off, issue 3 item 5), phases:
+Take-off (``TakeoffProcedure``; the study's parametric take-off, section 3.1), phases:
 
 1. ground roll at alpha = theta = 0, take-off flaps and gear down, throttle ``throttle_takeoff``,
    until the airspeed reaches V_r = 0.89 V_LOF, where V_LOF is the airspeed at which the gear
@@ -56,9 +56,9 @@ CAS_CLIMB = 5
 LEVEL_OFF = 6
 LEVEL = 7
 
-#: theta - alpha above which flaps and gear are retracted [rad] (issue 3 item 5).
+#: theta - alpha above which flaps and gear are retracted [rad] (study section 3.1).
 RETRACT_MARGIN = math.radians(2.0)
-#: V_r / V_LOF (issue 3 item 5).
+#: V_r / V_LOF (study section 3.1).
 ROTATION_SPEED_RATIO = 0.89
 #: Level-flight criterion after a capture: height error [m], vertical speed [m/s].
 LEVEL_HEIGHT_TOLERANCE = 2.0

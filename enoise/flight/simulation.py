@@ -5,7 +5,7 @@ aircraft on the runway (take-off), and then ``step(t, dt)`` advances it by one c
 step with a fixed internal RK4 step ``dt_internal`` (40 Hz default, a divisor of the usual
 communication steps 0.05/0.1 s; the take-off's position at 80 s changes by 4e-6 relative from
 0.025 s to 0.005 s) on the global grid n * dt_internal, independent of the communication step; phase changes of the procedure are
-checked after each internal step. ``outputs()`` returns the DESIGN.md F16Flight outputs.
+checked after each internal step. ``outputs()`` returns the F16Flight FMU's outputs.
 
 State vector (SI): 13 rigid-body states (:mod:`enoise.flight.equations_of_motion`), engine
 power [%] (S&L power lag), flap [rad], gear [0..1], five autopilot integrators (pitch,
@@ -104,7 +104,7 @@ THRUST_SOURCES = ("engine", "table")
 
 @dataclass(frozen=True)
 class F16Parameters:
-    """Parameters of the F16Flight model (DESIGN.md contract plus model options).
+    """Parameters of the F16Flight model (the F16Flight FMU's parameters plus model options).
 
     Parameters
     ----------
@@ -256,7 +256,7 @@ class F16Model:
         while not m.finished:
             m.step(n * 0.1, 0.1)          # engine source: m.step(t, dt, thrust=...)
             n += 1
-        out = m.outputs()                 # dict of the DESIGN.md outputs (SI)
+        out = m.outputs()                 # dict of the F16Flight outputs (SI)
         events = m.procedure.events       # phase_k: (t, x, h, V_t, V_cas) at entry
 
     Parameters
@@ -857,7 +857,7 @@ class F16Model:
         return self.t >= self.params.t_max - 1e-9 and not self.procedure.finished
 
     def outputs(self) -> dict:
-        """DESIGN.md F16Flight outputs (SI) at the current time, plus a few extras."""
+        """F16Flight outputs (SI) at the current time, plus a few extras."""
         s = dict(self.signals)
         s["phase"] = self.phase
         s["final_segment"] = bool(self.procedure.final_segment)

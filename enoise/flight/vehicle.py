@@ -164,7 +164,7 @@ class Vehicle:
     airframe : Airframe
     aero : callable
         coefficients(alpha, beta, elevator, aileron, rudder, p, q, r, V_t, lef, flap, gear, xcg)
-        -> (CX, CY, CZ, Cl, Cm, Cn), INTERFACES.md signature.
+        -> (CX, CY, CZ, Cl, Cm, Cn), the signature of aero_hifi and aero_lofi.
     lef : LeadingEdgeFlap or NoLeadingEdgeFlap
     engine : StevensLewisEngine or any object with the same methods (None: no table engine)
     drag_enabled, thrust_enabled : bool

@@ -1,6 +1,7 @@
-"""Source-receiver geometry of straight rays over a flat ground (kernel engineer, issue 5).
+"""Source-receiver geometry of straight rays over a flat ground.
 
-Frame (DESIGN.md): earth frame, origin at brake release, ``x`` along the take-off
+Frame (as enoise.flight.equations_of_motion): earth frame, origin at brake release, ``x``
+along the take-off
 direction, ``y`` to the right, ``h`` up.  Attitude ``phi, theta, psi`` are the 3-2-1
 Euler angles of the body (x forward, y right, z down) relative to the local frame
 north = x, east = y, down = -h.

@@ -1,6 +1,6 @@
 """Jet mixing-noise source: one entry point for the noise kernel, several methods.
 
-:func:`jet_mixing_spectrum` (INTERFACES.md, issue 5 item 1) returns the mean-square
+:func:`jet_mixing_spectrum` (the entry point the noise model calls) returns the mean-square
 sound pressure per 1/3-octave band [Pa^2] at r = 1 m (lossless free field, far-field
 law extrapolated to 1 m) that an observer hears at the OBSERVED band centre
 frequencies f, for emission angles theta from the engine inlet axis (flight

@@ -1,4 +1,4 @@
-"""Noise kernel: the level at every receiver for one emission step (issue 5, items 2-3, 6).
+"""Noise kernel: the level at every receiver for one emission step.
 
 For one emission time, a point source at height ``hs`` with a tabulated directivity
 spectrum, straight rays to receivers at height ``hr`` over a flat, locally reacting

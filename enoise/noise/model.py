@@ -713,7 +713,7 @@ class NoiseModel:
         return {"LA": la, "OASPL": oaspl, "LA_max": la_max, "SEL": sel}
 
     def result(self) -> dict[str, np.ndarray]:
-        """Result arrays (the DESIGN.md ``.npz`` content plus metadata).
+        """Result arrays (the ``noise.npz`` content README.md lists, plus metadata).
 
         Keys: ``x`` (nx), ``y`` (ny) [m]; ``f``, ``f_nominal`` (n_bands) [Hz]; ``LA_max``,
         ``t_LA_max`` [s, reception time], ``SEL``, ``Lden`` (ny, nx) [dB]; observers:

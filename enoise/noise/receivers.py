@@ -1,7 +1,8 @@
-"""Receiver grid and observer points on the ground (kernel engineer, issue 5 item 3).
+"""Receiver grid and observer points on the ground.
 
 The grid is a rectangular, evenly spaced set of receivers at a common height above
-the runway plane, in the earth frame of DESIGN.md (x along the take-off direction,
+the runway plane, in the earth frame of enoise.flight.equations_of_motion (x along the take-off
+direction,
 y to the right of it, h up, origin at brake release).  Grid arrays are laid out
 ``(ny, nx)``: row ``j`` is ``y[j]``, column ``i`` is ``x[i]``; flattened receiver
 index ``k = j * nx + i``.

@@ -25,8 +25,8 @@ In dimensional form (the reference area A_e cancels)::
     S_c = f_e D_j / (xi (Vj - V0))
 
 theta is the polar emission angle from the engine inlet axis; the angle delta between
-engine axis and flight direction of eq. 8 is taken as zero (INTERFACES.md: theta from
-the inlet axis = flight direction).
+engine axis and flight direction of eq. 8 is taken as zero (the noise model's theta is measured
+from the inlet axis = flight direction).
 
 Frequency and Doppler shift
 ---------------------------

@@ -323,7 +323,7 @@ def stone_mean_square_pressure(f, theta, jet_velocity, jet_T_total, jet_density,
     components : tuple of str
         Any of "large_scale", "small_scale" (default both).
     distance : float
-        Far-field distance R [m] (the INTERFACES contract uses 1 m).
+        Far-field distance R [m] (jet_source.jet_mixing_spectrum uses 1 m).
     flight_effect : {"relative_velocity", "sae_arp876"}
         Flight-effect form (module docstring).
 

@@ -5,9 +5,10 @@
 ``{"flight.V_cas_climb": 300 * KT, "noise.grid_spacing": 400.0, "settings.scheme": "jacobi"}``
 (SI values; ``settings.*`` replace fields of :class:`orchestrator.system.Settings`).  Every
 case runs in its own fresh worker process (``orchestrator.master.run_cases``; pythonfmu FMUs
-must not be loaded and freed repeatedly in one process, DESIGN.md), two at a time on this
-2-core machine, and comes back as a :class:`CoupledRun` with the time series and the noise
-result file.  The FMUs are the session's (``built_fmu`` of tests/conftest.py).
+must not be loaded and freed repeatedly in one process: PythonFMU bug reports
+https://github.com/NTNU-IHB/PythonFMU/issues/213 and /228), two at a time, and comes back as
+a :class:`CoupledRun` with the time series and the noise result file.  The FMUs are the test
+session's (``built_fmu`` of tests/conftest.py).
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """Level flight and the 1 g turn at 1500 m with noise (scenarios/level_flight.toml, turn.toml)
 on the three real FMUs, closed thrust loop.
 
-References: NLR E-NoiSE (ICAS 2010) straight and turning level flights at 1500 m; issue 3
-item 8 (1 g coordinated level turn: bank 45 deg +-0.5 deg, radius V^2/a_c +-1 %); issue 5
-item 5 (a steady straight level fly-over gives a footprint symmetric about the track).
+References: NLR E-NoiSE (ICAS 2010) straight and turning level flights at 1500 m; the
+analytical steady 1 g coordinated level turn (bank 45 deg +-0.5 deg, radius V^2/a_c +-1 %);
+symmetry (a steady straight level fly-over gives a footprint symmetric about the track).
 Shortened runs (level 100 s from x0 = -7500 m, turn 60 s, more than half a circle) on a
 coarse 400 m grid keep the default suite fast.
 """

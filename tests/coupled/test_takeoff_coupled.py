@@ -1,14 +1,14 @@
 """The coupled take-off (scenarios/takeoff.toml) on the three real FMUs.
 
 Reference: NLR E-NoiSE (ICAS 2010) parametric take-off, theta 10 deg, throttle 0.74,
-250 KCAS second segment, final altitude 1500 m (issue 3 item 8 for the flight tolerances:
+250 KCAS second segment, final altitude 1500 m (flight tolerances:
 KCAS +-2 kt in the constant-CAS climb from 10 s after its capture to the level-off,
 1500 m +-10 m at the end), in the closed thrust loop flight <-> F100Engine, jet noise on a
 coarse receiver grid (400 m; the scenario's own grid is 100 m) to keep the default suite
 fast.  Also: thrust_source = table (Stevens & Lewis thrust inside F16Flight) with the same
 scenario, and the closed loop compared with it.
 
-The session's take-off runs (tests/coupled/conftest.py TAKEOFF_CASES) feed every test.
+The test session's take-off runs (tests/coupled/conftest.py TAKEOFF_CASES) feed every test.
 """
 
 from __future__ import annotations
@@ -33,7 +33,8 @@ def _check_done(run):
 
 @pytest.mark.parametrize("case", ["engine", "table"])
 def test_takeoff_procedure(runs, case):
-    """Issue 3 item 8 on the coupled system: lifts off, flaps and gear retract to 0, holds
+    """The study's take-off procedure on the coupled system: lifts off, flaps and gear
+    retract to 0, holds
     250 KCAS +-2 kt from 10 s after the CAS capture to the level-off, ends level at
     1500 m +-10 m (last 5 s), finishes by the procedure (stop_when flight.finished) before
     t_max; result folder complete (timeseries.csv/.npz, metadata.json, noise.npz)."""
@@ -63,7 +64,7 @@ def test_closed_loop_thrust_is_engine_thrust(runs):
     """The closed loop is closed: F16Flight's applied thrust equals F100Engine's thrust output
     one communication step earlier (the Gauss-Seidel cut engine.thrust -> flight.thrust),
     to 1e-9 relative; the engine's thrust at throttle 0.74 on the runway lies within 10 % of
-    the Stevens & Lewis thrust_demand (issue 4 item 7 asks 5 % at military power)."""
+    the Stevens & Lewis thrust_demand (two independent engine models at part power)."""
     run = runs["engine"]
     _check_done(run)
     applied = run["flight.thrust_applied"][1:]

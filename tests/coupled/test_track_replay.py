@@ -4,8 +4,8 @@ played back through the same engine and noise FMUs, reproduces the noise grids.
 Reference: the original coupled run (scenarios/takeoff.toml, coarse 500 m grid, first 50 s:
 ground roll, rotation, first climb).  The replay is sampled at the communication times, where
 the playback returns the recorded values (enoise.track), so the engine sees the same inputs
-in the same order; tolerance 0.1 dB on every grid receiver and observer (the issue's
-acceptance figure; the expected difference is rounding only).
+in the same order; tolerance 0.1 dB on every grid receiver and observer (the
+expected difference is rounding only, so 0.1 dB catches any change of inputs or order).
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """Shared pieces of the FMU tests that drive an FMU through fmpy in a child process.
 
 A pythonfmu instance whose Python code raised must not be freed in the test process: the
-interpreter can crash at exit (DESIGN.md, PythonFMU issues #213 and #228).  So each such
+interpreter can crash at exit (PythonFMU bug reports
+https://github.com/NTNU-IHB/PythonFMU/issues/213 and /228).  So each such
 case runs as a small driver script in its own process:
 
 - ``run_child(script_text, *args, timeout)`` (test process) runs ``sys.executable -c

@@ -2,10 +2,11 @@
 validate), throttle mode, thrust mode, transient on, bad input, non-converged point.
 
 References: the library engine enoise.engine.engine.F100Engine (the FMU must reproduce it
-exactly: same inputs -> same outputs to 1e-9 relative), the DESIGN.md interface contract
-(variable names, causality, units) and issue 4 item 8 (bad input -> error with a log message;
-non-convergence -> converged false, residual logged, Discard).  Every case runs in its own
-process (pythonfmu instances in one process, DESIGN.md / PythonFMU #213, #228).
+exactly: same inputs -> same outputs to 1e-9 relative), the interface contract
+(variable names, causality, units) and the documented failure behaviour (bad input -> Discard
+with a log message; non-convergence -> converged false, residual logged, Discard).  Every
+case runs in its own process (pythonfmu instances loaded and freed repeatedly in one process
+crash: https://github.com/NTNU-IHB/PythonFMU/issues/213 and /228).
 """
 
 import json
@@ -85,7 +86,7 @@ def engine_fmu(built_fmu):
 
 
 def test_model_description(engine_fmu):
-    """DESIGN.md contract: parameters mode and transient, the six inputs and every contract
+    """Interface contract: parameters mode and transient, the six inputs and every contract
     output present with the right causality and SI unit; fmpy validate reports nothing."""
     md = read_model_description(str(engine_fmu))
     v = {x.name: x for x in md.modelVariables}

@@ -1,11 +1,12 @@
-"""F16Flight FMU through fmpy: model description (DESIGN.md contract), fmpy validate, each
+"""F16Flight FMU through fmpy: model description (interface contract), fmpy validate, each
 procedure with both thrust sources, and bad parameters rejected at initialisation.
 
-References: DESIGN.md F16Flight contract (names, SI units); the library model
+References: the F16Flight interface contract (names, SI units); the library model
 (enoise.flight.simulation.F16Model) for the trajectories, which the FMU must reproduce
-exactly (same code, same internal grid: 1e-9 relative); issue 3 item 9 for bad input.
-Every FMU instance runs in its own child process (pythonfmu re-instantiation crashes,
-DESIGN.md / PythonFMU issues #213, #228).
+exactly (same code, same internal grid: 1e-9 relative); F16Parameters' documented ranges for
+bad input.
+Every FMU instance runs in its own child process (pythonfmu re-instantiation crashes:
+https://github.com/NTNU-IHB/PythonFMU/issues/213 and /228).
 """
 
 import json
@@ -100,7 +101,7 @@ def run_fmu(path, tmp_path, parameters, stop=200.0, dt=0.1, feed="none", thrust=
 
 
 def test_model_description_contract(f16_fmu):
-    """DESIGN.md: every contract parameter, the thrust input and every output exist with the
+    """Interface contract: every parameter, the thrust input and every output exist with the
     right causality, a description and a unit (SI) on each Real; fmpy validate passes."""
     md = read_model_description(str(f16_fmu))
     var = {v.name: v for v in md.modelVariables}
@@ -164,9 +165,10 @@ def test_takeoff_engine_thrust_closed_loop(f16_fmu, tmp_path):
 def test_takeoff_altitude_is_runway_altitude_plus_height(f16_fmu, tmp_path):
     """Output altitude (what F100Engine's h input means: above mean sea level) on a take-off
     from a runway at h0 = 300 m (hifi, table thrust, first 40 s: ground roll, lift-off and
-    first climb): altitude = h0 + h to 1e-9 m at every step (DESIGN.md frames: h is the
-    height above the runway), 300 m on the runway, and p_amb is the ISA static pressure at
-    that altitude (enoise.atmosphere, 1e-6 relative: the model's 5 m atmosphere table)."""
+    first climb): altitude = h0 + h to 1e-9 m at every step (h is the height above the
+    runway, the earth frame of enoise.flight.equations_of_motion), 300 m on the runway, and
+    p_amb is the ISA static pressure at that altitude (enoise.atmosphere, 1e-6 relative: the
+    model's 5 m atmosphere table)."""
     from enoise import atmosphere
 
     res = run_fmu(f16_fmu, tmp_path, dict(thrust_source="table", h0=300.0, h_final=1800.0),
@@ -226,8 +228,8 @@ def test_turn(f16_fmu, tmp_path, thrust_source):
     (dict(aero_model="midfi"), "aero_model"),
 ])
 def test_bad_parameters_fail_at_initialisation(f16_fmu, tmp_path, bad, needle):
-    """Issue 3 item 9: exitInitializationMode fails (pythonfmu reports the raised exception
-    as an FMI error status) and the FMU log names the parameter; no step is taken."""
+    """exitInitializationMode fails (pythonfmu 0.7 reports the raised exception as
+    fmi2Fatal) and the FMU log names the parameter; no step is taken."""
     res = run_fmu(f16_fmu, tmp_path, {"aero_model": "lofi", **bad}, stop=1.0)
     assert res["failed_at"] == "init", res
     assert any(needle in m for m in res["messages"]), res["messages"]

@@ -67,7 +67,7 @@ def jetnoise_fmu(built_fmu):
 
 
 def test_model_description(jetnoise_fmu):
-    """Contract of DESIGN.md: parameter, input and output names present, with units, and
+    """Interface contract: parameter, input and output names present, with units, and
     `fmpy validate` reports no problem."""
     md = read_model_description(str(jetnoise_fmu))
     names = {v.name: v for v in md.modelVariables}
@@ -158,8 +158,9 @@ def test_flyover_through_fmpy_matches_library(jetnoise_fmu, tmp_path):
 
 
 # Driver run in a child process: pythonfmu turns a Python exception into an FMI failure
-# status and leaves the interpreter in a state that can crash at exit (PythonFMU issues
-# #213/#228, DESIGN.md), so each failing case gets its own process.
+# status and leaves the interpreter in a state that can crash at exit (PythonFMU bug
+# reports https://github.com/NTNU-IHB/PythonFMU/issues/213 and /228), so each failing case gets
+# its own process.
 _BAD_CASE_DRIVER = r"""
 import json, sys
 from fmpy.fmi1 import FMICallException
@@ -222,7 +223,7 @@ def test_bad_input_fails_with_log(jetnoise_fmu, tmp_path, bad, where, text):
 
 
 def test_near_field_flag_and_silent_source_through_fmpy(jetnoise_fmu, tmp_path):
-    """Review defects B1/B2 through the FMU: ground roll along y = 0 (h = 0) with
+    """Near-field flag and silent source through the FMU: ground roll along y = 0 (h = 0) with
     far_field_distance = 40 m, then two steps with the jet slower than the flight
     (Vj = 50 m/s < Va = 60 m/s).  The run does not fail; the result has the Boolean grid
     near_field (ny, nx) equal to the library's, obs_near_field, metadata

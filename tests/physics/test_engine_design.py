@@ -4,7 +4,7 @@ Reference: R. W. Fenrich, "F100-PW-220 Engine Model", Stanford University 2015, 
 "F100-PW-220 specifications from literature" (enoise/data/f100/f100_pw220_published.csv):
 64,900 N dry and 105,720 N max thrust, SFC 0.73 dry / 2.1 max lb/(lbf h), airflow
 101.6-103.4 kg/s, bypass ratio 0.6, OPR 24.5, TIT 1672.15 K (uninstalled, SLS ISA).
-Tolerances of issue 4 item 7: thrust 3 %, airflow 5 %, SFC 10 %.
+Tolerances: thrust 3 %, airflow 5 %, SFC 10 %.
 """
 
 import csv

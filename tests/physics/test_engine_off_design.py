@@ -72,7 +72,7 @@ def worst(ref, lapse):
 
 def test_military_lapse_against_stevens_lewis(tables):
     """Military: lapse F(M, h)/F(SLS) within 10 % of the S&L lapse at every table point
-    Mach 0-0.8 x 0-40,000 ft (issue 4 item 7).  The worst point is printed."""
+    Mach 0-0.8 x 0-40,000 ft.  The worst point is printed."""
     ref, model = tables
     lapse = report("military", model["military"], ref["military"][:N_MACH, :N_ALT])
     worst(ref, lapse)
@@ -106,7 +106,7 @@ def test_idle_against_stevens_lewis(tables):
       spillage drag exceed the gross thrust) wherever S&L's is, at Mach 0.6 up to 20,000 ft
       and Mach 0.8 up to 30,000 ft; static idle rises with altitude from 20,000 to 40,000 ft;
     - idle below military everywhere.
-    NOT met: the issue's relative 10 % on the lapse at every point (the count is printed).
+    NOT met: a relative 10 % on the lapse at every point (the count is printed).
     Near S&L's zero crossings (25 and 60 lbf at Mach 0.4) a relative criterion has no
     meaning; at sea level and 10,000 ft for Mach 0.2-0.8 the model idles 240-480 lbf above
     S&L (the ground-idle nozzle opening fades out with Mach, schedules.py, an assumption)
@@ -121,7 +121,7 @@ def test_idle_against_stevens_lewis(tables):
     for i in range(N_MACH):
         print("  " + "  ".join(f"{v:+6.2f}" for v in d[i]))
     print(f"rms {np.sqrt(np.mean(d ** 2)):.2f}, max {np.max(np.abs(d)):.2f}; points within the "
-          f"issue's relative 10 %: {np.sum(np.abs(lapse) <= 0.1)} of {lapse.size}")
+          f"relative 10 %: {np.sum(np.abs(lapse) <= 0.1)} of {lapse.size}")
     assert np.max(np.abs(d)) <= 0.5
     assert np.all(np.diff(F[:, :3], axis=0) < 0.0)
     assert np.all(F[R < 0.0] < 0.0)
@@ -216,7 +216,7 @@ def test_bad_input_raises(kwargs):
 
 @pytest.mark.slow
 def test_convergence_on_the_full_envelope_grid():
-    """Issue 4 item 4: every point of throttle 0-1 step 0.01 x Mach 0-0.95 step 0.05 x
+    """Every point of throttle 0-1 step 0.01 x Mach 0-0.95 step 0.05 x
     altitude 0-12 km step 1 km (26,260 points) converges, swept with warm starts, residual
     < 1e-10 (max-norm of the normalised matching equations)."""
     eng = F100Engine()

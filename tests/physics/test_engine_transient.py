@@ -1,7 +1,7 @@
 """F100 transient: spool dynamics and actuators; steady state is the limit of the transient.
 
 References: the model's own steady-state solution (enoise.engine.engine.F100Engine.steady) —
-issue 4 item 5 requires the transient to converge to it — and the power-balance form of the
+a transient held at constant inputs must converge to it — and the power-balance form of the
 spool dynamics (Walsh & Fletcher 2004, Chapter 8)."""
 
 import numpy as np

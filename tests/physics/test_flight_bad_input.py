@@ -1,4 +1,4 @@
-"""Bad input to the F-16 flight model is rejected at construction (issue 3 item 9).
+"""Bad input to the F-16 flight model is rejected at construction.
 
 Reference: the model's documented parameter ranges (F16Parameters docstring); each case must
 raise ModelRangeError whose message names the parameter and the allowed range, before any

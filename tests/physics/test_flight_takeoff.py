@@ -1,10 +1,10 @@
 """The parametric take-off of the NLR E-NoiSE study flown by enoise.flight.simulation.F16Model.
 
 References: NLR E-NoiSE study (de Bruin & Tuinstra, ICAS 2010 / NLR-TP-2010-495) take-off
-procedure (issue 3 item 5) and its trends: figure 13 (higher climb KCAS -> the constant-CAS
+procedure (section 3.1) and its trends: figure 13 (higher climb KCAS -> the constant-CAS
 segment starts later and climbs shallower), figure 23 (a headwind shortens the ground distance
-to the final altitude). Tolerances: CAS hold +-2 kt, level-off +-10 m (issue 3 item 8);
-integration: final position change < 0.1 % when the communication step is halved (item 7).
+to the final altitude). Tolerances: CAS hold +-2 kt, level-off +-10 m;
+integration: final position change < 0.1 % when the communication step is halved.
 The level-off is the study's re-trim at the final altitude (section 3.1 step 7) by default;
 the smooth capture option is tested beside it.
 """
@@ -92,7 +92,7 @@ def test_takeoff_stays_on_the_runway_axis(baseline):
 
 
 def test_ground_roll_and_rotation(baseline):
-    """Procedure steps (issue 3 item 5): alpha = theta = 0 on the ground roll, rotation at
+    """Procedure steps (study section 3.1): alpha = theta = 0 on the ground roll, rotation at
     V_r = 0.89 V_LOF (within one integration step's speed change, 0.1 m/s), flaps 20 deg and
     gear down until theta - alpha > 2 deg, lift-off when the gear unloads near V_LOF (+-5 %)."""
     m, tr = baseline
@@ -109,7 +109,7 @@ def test_ground_roll_and_rotation(baseline):
 
 @pytest.mark.parametrize("aero_model", ["lofi"])
 def test_communication_step_halving(aero_model):
-    """Issue 3 item 7: with the thrust fed back through the input once per communication
+    """With the thrust fed back through the input once per communication
     step, the position at t = 80 s changes by less than 0.1 % of the distance flown when the
     communication step is halved (0.1 s -> 0.05 s); the internal RK4 grid is fixed."""
     _, a = fly(0.1, t_stop=80.0, thrust_loop=True, aero_model=aero_model)

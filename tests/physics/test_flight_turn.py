@@ -2,7 +2,7 @@
 
 Reference: analytical steady coordinated level turn: ground track a circle of radius
 V^2 / a_c (500 m at 70 m/s, 2294 m at 150 m/s, 6373 m at 250 m/s for a_c = 1 g), constant
-height; tolerance 1 % on the radius (issue 3 item 8), 1 m on the height over 30 s.
+height; tolerance 1 % on the radius, 1 m on the height over 30 s.
 """
 
 import math
@@ -25,7 +25,7 @@ def circle_radius(x, y):
 @pytest.mark.parametrize("V,radius", [(70.0, 500.0), (150.0, 2294.0), (250.0, 6373.0)])
 def test_turn_track_radius(aero_model, V, radius):
     """1 g turn at 1500 m: the simulated ground track over 30 s is a circle of radius V^2/g
-    within 1 % (and the issue's rounded figure within 1 %), height held within 1 m, lift-vector
+    within 1 % (and the rounded figure above within 1 %), height held within 1 m, lift-vector
     bank of the trim 45 deg within 0.5 deg."""
     m = F16Model(F16Parameters(aero_model=aero_model, procedure="turn", h0=1500.0, V_t0=V,
                                a_c=G0, t_max=30.0))

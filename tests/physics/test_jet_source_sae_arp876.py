@@ -135,7 +135,7 @@ def test_oaspl_at_90_deg_follows_lighthill_v8_for_cold_jets():
 @pytest.mark.parametrize("j", [cold_jet(1.0), f100_jet(), f100_jet(V=600.0, Tt=800.0)],
                          ids=["cold_M1.0", "F100_800", "F100_600"])
 def test_peak_radiation_30_to_50_deg_from_jet_axis(j):
-    """Reference: measured jet directivity, peak 30-50 deg from the jet axis (issue 5).
+    """Reference: measured jet directivity, peak 30-50 deg from the jet axis (Tanna 1977).
     For these jets the ARP876 OASPL maximum (1-deg steps) lies 30...50 deg from the axis.
     (Its Table IV puts the maximum of slow cold jets, Vj/c <= 0.9, on the jet axis itself.)"""
     L = oaspl(spectrum(j))

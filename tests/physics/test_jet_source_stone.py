@@ -80,7 +80,7 @@ def test_oaspl_at_90_deg_follows_lighthill_v8_for_cold_jets():
 @pytest.mark.parametrize("jet", [cold_jet(0.9), f100_jet(), f100_jet(V=700.0, Tt=900.0)],
                          ids=["cold_M0.9", "F100_mil", "F100_part"])
 def test_peak_radiation_30_to_50_deg_from_jet_axis(jet):
-    """Reference: measured jet-noise directivity (e.g. Tanna 1977; issue 5: peak 30-50 deg
+    """Reference: measured jet-noise directivity (e.g. Tanna 1977: peak 30-50 deg
     from the jet axis, about 135 deg from the flight direction). Tolerance: the OASPL
     maximum over 1-deg steps must lie 30...50 deg from the jet axis (theta 130...150 deg).
     """
@@ -207,7 +207,8 @@ def test_output_shape_and_finite():
     (dict(method="lighthill"), "method"),
 ])
 def test_hard_limits_raise_model_range_error(change, match):
-    """Reference: INTERFACES.md / RULES.md -- outside a hard limit ModelRangeError, never NaN."""
+    """Reference: the documented hard limits of jet_source.jet_mixing_spectrum -- outside a hard
+    limit ModelRangeError, never NaN."""
     args = dict(f=F_BANDS, theta=THETA, **f100_jet(), flight_mach=0.2, T_amb=T_AMB, p_amb=P_AMB,
                 method="stone")
     args.update(change)
@@ -298,7 +299,8 @@ def test_jet_just_faster_than_flight_is_not_silent():
 
 @pytest.mark.parametrize("value", [-1.0, float("nan")])
 def test_is_silent_rejects_invalid_jet_velocity(value):
-    """Reference: RULES.md -- genuinely invalid inputs (negative, non-finite) still raise."""
+    """Reference: jet_source.is_silent docstring -- genuinely invalid inputs (negative,
+    non-finite) still raise."""
     from enoise.noise.jet_source import is_silent
 
     with pytest.raises(ModelRangeError, match="jet_velocity"):

@@ -1,4 +1,4 @@
-"""Steady straight level fly-overs through NoiseModel with a fixed test source (issue 5 item 5).
+"""Steady straight level fly-overs through NoiseModel with a fixed test source.
 
 The source spectrum here is a test input (isotropic, 1 Pa^2 per band at 1 m, or a smooth
 directive source), so the checks isolate propagation and metric accumulation from the jet
@@ -75,7 +75,7 @@ def test_footprint_symmetric_and_monotonic(ground):
 
 @pytest.mark.parametrize("ground", GROUND_CASES)
 def test_sel_speed_law(ground):
-    """SEL(V2) - SEL(V1) = 10 lg(V1/V2) +- 0.5 dB at equal source strength (issue 5 item 5),
+    """SEL(V2) - SEL(V1) = 10 lg(V1/V2) +- 0.5 dB at equal source strength (exposure time ~ 1/V),
     V1 = 100 m/s, V2 = 200 m/s, same track samples."""
     sel = {}
     for v in (100.0, 200.0):
@@ -102,7 +102,7 @@ def test_la_max_time_ordering_along_track():
 
 def test_observers_match_grid_and_result_file(tmp_path):
     """An observer on a grid node agrees with the grid to 0.2 dB (exact vs tabulated kernel);
-    the npz holds the DESIGN.md keys with shapes (ny, nx) and finite values."""
+    the npz holds the keys README.md lists for noise.npz with shapes (ny, nx) and finite values."""
     p = NoiseParameters(grid=GRID, observers=Observers((0.0, 500.0), (0.0, -300.0)), ground=False)
     m = NoiseModel(p)
     fly(m, 100.0, directive(m.f), dx=100.0)
@@ -137,7 +137,7 @@ def test_observers_match_grid_and_result_file(tmp_path):
     (dict(n_day=0.0), "movement counts"),
 ])
 def test_bad_parameters(kwargs, match):
-    """Bad parameters -> ModelRangeError naming them (item 7)."""
+    """Bad parameters -> ModelRangeError naming them."""
     with pytest.raises(ModelRangeError, match=match):
         NoiseParameters(grid=GRID, **kwargs)
 
@@ -145,7 +145,7 @@ def test_bad_parameters(kwargs, match):
 @pytest.mark.parametrize("bad", [dict(x=np.nan), dict(h=-1.0), dict(Mach=np.inf),
                                  dict(T_amb=-3.0)])
 def test_bad_source_state(bad):
-    """Non-finite source state or source below ground -> ModelRangeError (item 7)."""
+    """Non-finite source state or source below ground -> ModelRangeError."""
     state = dict(x=0.0, y=0.0, h=100.0, vx=100.0, vy=0.0, vh=0.0, phi=0.0, theta=0.0, psi=0.0,
                  Mach=0.3, p_amb=101325.0, T_amb=288.15)
     state.update(bad)
@@ -207,7 +207,7 @@ def test_source_on_ground_within_contact_tolerance():
 
 def test_failed_step_leaves_results_unchanged():
     """A step whose source spectrum is NaN raises ModelRangeError and changes nothing: the
-    grid stays finite and equal to the result before the failed step (item 7)."""
+    grid stays finite and equal to the result before the failed step."""
     m = _model(False)
     src = SourceState(0.0, 0.0, 100.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 101325.0, 288.15)
     m.step_spectrum(0.0, 0.1, src, isotropic(m.f.size))

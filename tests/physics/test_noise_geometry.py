@@ -64,7 +64,7 @@ def test_reception_time_compression_matches_finite_difference():
 
 @pytest.mark.parametrize("bad", [dict(x=np.nan), dict(vh=np.inf), dict(psi=np.nan), dict(h=-0.51)])
 def test_check_source_state(bad):
-    """Non-finite state or a source below ground -> ModelRangeError (item 7)."""
+    """Non-finite state or a source below ground -> ModelRangeError."""
     state = dict(x=0.0, y=0.0, h=10.0, vx=0.0, vy=0.0, vh=0.0, phi=0.0, theta=0.0, psi=0.0)
     state.update(bad)
     with pytest.raises(ModelRangeError):

@@ -64,7 +64,7 @@ def _grid(hs_x=0.0):
 @pytest.mark.parametrize("hs", [1.5, 30.0, 300.0, 1500.0])
 def test_kernel_matches_exact_free_field(hs):
     """Tabulated kernel vs exact model with ISO 9613-1 absorption and A-weighting, ground off:
-    worst |delta LA| <= 0.2 dB (issue 5 item 6) over a 41 x 31 grid, directive source."""
+    worst |delta LA| <= 0.2 dB (tabulation tolerance) over a 41 x 31 grid, directive source."""
     prop = free_field(alpha=absorption_coefficient(F, 288.15, 101325.0, 70.0),
                       weighting=a_weighting(F))
     rx, ry = _grid()
@@ -87,7 +87,7 @@ def test_kernel_matches_exact_free_field(hs):
 def test_kernel_matches_exact_with_ground(hs, sigma):
     """Tabulated kernel vs exact model (every receiver x band x 8 sub-frequencies through
     ground_reflection.ground_effect_factor with Delany-Bazley Z(f)), ISO 9613-1 absorption,
-    A-weighting: worst |delta LA| <= 0.2 dB (issue 5 item 6) over a 41 x 31 grid, for grass
+    A-weighting: worst |delta LA| <= 0.2 dB (tabulation tolerance) over a 41 x 31 grid, for grass
     (200 kPa s/m2), snow-like (20 kPa s/m2) and hard ground, source heights 0..1500 m."""
     prop = kernel.Propagation(f=F, alpha=absorption_coefficient(F, 288.15, 101325.0, 70.0),
                               impedance=lambda f: normalized_impedance(f, sigma),
@@ -108,7 +108,7 @@ def test_kernel_matches_exact_with_ground(hs, sigma):
 def test_kernel_matches_exact_with_jet_source(method):
     """Tabulated kernel vs exact model with the real jet-mixing source
     (jet_source.jet_mixing_spectrum, a military-power-like jet at Mach 0.3, 300 m, climbing
-    10 deg), grass ground, ISO 9613-1, A-weighting: worst |delta LA| <= 0.2 dB (item 6)."""
+    10 deg), grass ground, ISO 9613-1, A-weighting: worst |delta LA| <= 0.2 dB."""
     from enoise.noise.jet_source import jet_mixing_spectrum
 
     def spectrum(theta):
@@ -170,7 +170,7 @@ def test_hard_ground_doubles_low_frequency_pressure():
 
 
 def test_kernel_rejects_nan_spectrum():
-    """A source spectrum with NaN raises ModelRangeError, never a NaN grid (item 7)."""
+    """A source spectrum with NaN raises ModelRangeError, never a NaN grid."""
     with pytest.raises(ModelRangeError):
         kernel.tabulate_spectrum(lambda th: np.full((np.size(th), F.size), np.nan), F.size)
     with pytest.raises(ModelRangeError):
@@ -207,7 +207,7 @@ def test_near_field_receiver_gets_the_level_at_the_far_field_distance():
     """Far-field clamp (kernel module docstring): a receiver 5 m from a static source at the
     receiver height is flagged near_field and gets exactly (1e-9 dB, exact model) the level of
     the receiver at 30 m in the same direction; the tabulated kernel agrees within the kernel
-    tolerance 0.2 dB (item 6) and is flat inside 30 m (float32 table, 1e-4 dB)."""
+    tolerance 0.2 dB and is flat inside 30 m (float32 table, 1e-4 dB)."""
     prop = _grass()
     hs = hr = 1.2
     az = np.radians(130.0)

@@ -27,7 +27,7 @@ def test_la_max_and_time():
 
 
 def test_empty_metrics_are_floor_not_nan():
-    """Before any step LA,max and SEL are the floor, never NaN/-inf (item 7)."""
+    """Before any step LA,max and SEL are the floor, never NaN/-inf."""
     m = metrics.GridMetrics(3)
     assert np.all(m.SEL == LEVEL_FLOOR_DB) and np.all(m.LA_max == LEVEL_FLOOR_DB)
 

@@ -1,4 +1,4 @@
-"""NoiseModel near-field flag and silent jet source (review defects B1, B2 of issue 5).
+"""NoiseModel near-field flag and silent jet source.
 
 References: the far-field clamp of enoise.noise.kernel (receivers closer than
 far_field_distance are evaluated at it and flagged), and the silent-source rule of
@@ -39,7 +39,7 @@ def test_ground_roll_flags_centreline_receivers():
     observer on the centreline at (50, 1) is flagged and the one at (50, 200) is not; the
     metadata counts them; no level is NaN and LA_max is far below the unclamped 1 m
     value: every LA_max is at most the loudest level on the 30 m sphere around a source sample
-    (exact model, any direction) + 0.2 dB (kernel tolerance, item 6)."""
+    (exact model, any direction) + 0.2 dB (the kernel's tabulation tolerance)."""
     m = _roll(NoiseModel(NoiseParameters(grid=GRID, observers=OBS, sources=("jet_mixing",))))
     r = m.result()
     xs = np.arange(9) * 30.0
@@ -102,7 +102,8 @@ def test_silent_source_steps_counted_not_raised():
 
 
 def test_negative_jet_velocity_still_raises():
-    """Genuinely invalid jet input (negative velocity) raises ModelRangeError (RULES.md)."""
+    """Genuinely invalid jet input (negative velocity) raises ModelRangeError (bad input is
+    an error, never a silent source)."""
     m = NoiseModel(NoiseParameters(grid=GRID, sources=("jet_mixing",)))
     with pytest.raises(ModelRangeError, match="jet_velocity"):
         m.step(0.5, 0.5, _source(0.0), JetState(-5.0, 600.0, 590.0, 0.6, 0.4))

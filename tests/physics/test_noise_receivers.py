@@ -1,4 +1,4 @@
-"""Receiver grid and observers: layout and bad-input errors (issue 5 items 3 and 7)."""
+"""Receiver grid and observers: layout and bad-input errors."""
 
 import numpy as np
 import pytest
@@ -36,7 +36,7 @@ def test_grid_partial_last_line():
     (dict(height=-1.0), "receiver_height"),
 ])
 def test_grid_bad_input(kwargs, match):
-    """Bad grid parameters raise ModelRangeError naming the problem (issue 5 item 7)."""
+    """Bad grid parameters raise ModelRangeError naming the problem."""
     base = dict(x_min=-100.0, x_max=1000.0, y_min=-100.0, y_max=100.0, spacing=10.0)
     base.update(kwargs)
     with pytest.raises(ModelRangeError, match=match):
@@ -51,7 +51,7 @@ def test_max_receivers_boundary():
 
 
 def test_observers():
-    """Observers: equal lengths, at most 8, finite (item 7)."""
+    """Observers: equal lengths, at most 8, finite."""
     o = Observers((0.0, 100.0), (0.0, -450.0))
     assert o.count == 2
     with pytest.raises(ModelRangeError, match="observers"):
