@@ -27,7 +27,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-KT = 1852.0 / 3600.0
+from enoise.constants import KNOT as KT  # noqa: E402
+
 CASES = [(250, 0.74), (300, 0.74), (350, 0.74), (275, 0.74),
          (250, 0.40), (250, 0.60), (250, 0.50), (250, 0.70)]
 

@@ -20,18 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .constants import G0, GAMMA, P0, R_AIR, T0  # noqa: F401  (ISO 2533 constants, re-exported)
 from .errors import ModelRangeError
 
-#: Sea-level standard temperature [K] (ICAO Doc 7488/3).
-T0 = 288.15
-#: Sea-level standard pressure [Pa].
-P0 = 101325.0
-#: Specific gas constant of dry air [J/(kg K)].
-R_AIR = 287.05287
-#: Ratio of specific heats of air [-].
-GAMMA = 1.4
-#: Standard gravity [m/s^2].
-G0 = 9.80665
 #: Nominal Earth radius for geopotential altitude [m].
 EARTH_RADIUS = 6356766.0
 #: Sea-level standard density [kg/m^3] = P0 / (R T0).

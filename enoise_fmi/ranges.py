@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import math
 
+from enoise.constants import G0 as _G0
 from enoise.engine.engine import ALTITUDE_RANGE, ALTITUDE_TOLERANCE, MACH_RANGE
 
 __all__ = ["PARAMETER_RANGES", "INPUT_RANGES", "PARAMETER_CHOICES", "FREE_TEXT_PARAMETERS",
            "GRID_KEYS", "ranges_of", "choices_of", "grid_problem"]
 
-_G0 = 9.80665
 _DEG = math.pi / 180.0
 
 #: Parameter ranges (min, max) by FMU name and parameter.

@@ -20,10 +20,10 @@ from pathlib import Path
 import numpy as np
 
 from enoise.atmosphere import state
+from enoise.constants import LBF
 from enoise.engine.engine import F100Engine
 from enoise.flight.thrust_table import stevens_lewis_thrust_tables
 
-LBF = 4.4482216152605
 SETTINGS = (("idle", 0.0), ("military", 0.77), ("maximum", 1.0))
 N_ALTITUDES = 5                      # 0..40 kft of the table
 MACH_LINE = np.linspace(0.0, 1.0, 41)

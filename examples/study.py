@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
+from enoise.constants import KT
 from enoise.contours import contour_area, touches_boundary
 
-KT = 0.514444
 ROOT = Path(__file__).resolve().parents[1]
 
 

@@ -43,6 +43,7 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+from enoise.constants import FOOT, KNOT
 from enoise.errors import EnoiseError
 from enoise_fmi.ranges import ranges_of
 from enoise.results import write_text_atomic
@@ -122,8 +123,8 @@ _BASE_UNITS: dict[str, dict[str, str]] = {
 _DISPLAY_UNITS: dict[str, tuple[str, float, float]] = {
     "rad": ("deg", 180.0 / math.pi, 0.0),
     "rad/s": ("deg/s", 180.0 / math.pi, 0.0),
-    "m/s": ("kt", 3600.0 / 1852.0, 0.0),
-    "m": ("ft", 1.0 / 0.3048, 0.0),
+    "m/s": ("kt", 1.0 / KNOT, 0.0),
+    "m": ("ft", 1.0 / FOOT, 0.0),
     "K": ("degC", 1.0, -273.15),
 }
 

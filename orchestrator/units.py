@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import math
 
+from enoise.constants import FOOT, KNOT
+
 __all__ = ["SUFFIX_FACTORS", "SUFFIX_SI_UNITS", "to_si", "suffix_unit_problem"]
 
 #: Suffix -> factor to SI: degree -> rad, knot -> m/s (1 kt = 1852 m / 3600 s), foot -> m
 #: (international foot, 0.3048 m exactly).
 SUFFIX_FACTORS: dict[str, float] = {
     "_deg": math.pi / 180.0,
-    "_kt": 1852.0 / 3600.0,
-    "_ft": 0.3048,
+    "_kt": KNOT,
+    "_ft": FOOT,
 }
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-KT = 0.514444
+from enoise.constants import KT
 
 #: Take-off phase start times [s] of the synthetic time series (phases 1..7).
 PHASE_STARTS = {1: 0.0, 2: 16.0, 3: 18.0, 4: 23.0, 5: 32.0, 6: 58.0, 7: 80.0}

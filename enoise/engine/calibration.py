@@ -34,7 +34,7 @@ from .engine import F100Engine
 from .installation import F16Installation
 from .schedules import ThrottleSchedule
 
-LBF = 4.4482216152605
+from ..constants import LBF  # pound-force [N]
 SLS = dict(mach=0.0, altitude=0.0, p_amb=101325.0, T_amb=288.15)
 
 

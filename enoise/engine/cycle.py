@@ -31,11 +31,13 @@ from .mixer import (constant_area_mixer_s, flow_function_s, mach_from_pressure_r
 from .nozzle import exhaust_s, throat_flow_s
 from .turbine import pressure_ratio_for_work_s
 
-#: ISA sea level
-T_SLS = 288.15
-P_SLS = 101325.0
+from ..constants import G0, P0, T0
+
+#: ISA sea level (ISO 2533)
+T_SLS = T0
+P_SLS = P0
 #: lbm/(lbf h) per kg/(N s)
-SFC_CONVERSION = 3600.0 * 9.80665
+SFC_CONVERSION = 3600.0 * G0
 
 
 @dataclass(frozen=True)

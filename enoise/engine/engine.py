@@ -23,6 +23,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..constants import R_AIR
 from ..errors import ConvergenceError, ModelRangeError
 from .afterburner import afterburner_s
 from .cycle import SFC_CONVERSION, T_SLS, DesignPoint, F100Parameters, design_point
@@ -169,7 +170,7 @@ class F100Engine:
         ex = exhaust_s(W7, Tt7, Pt7, far7, p_amb, A8, p.nozzle_cv, p.nozzle_area_ratio_max)
         Fn = ex["gross_thrust"] - st["W2"] * V0
         if branch.installed:
-            rho0 = p_amb / (287.05287 * self._T_amb)
+            rho0 = p_amb / (R_AIR * self._T_amb)
             Fn -= (branch.inst.aft_body_drag(0.5 * rho0 * V0 * V0)
                    + branch.inst.spillage_drag(st["W2"], V0, p_amb, self._T_amb))
         st.update(Tt7=Tt7, Pt7=Pt7, far7=far7, W7=W7, Wf_ab=wf_ab, A8=A8, V0=V0, Fn=Fn,

@@ -32,25 +32,24 @@ ratio; their scaling and interpolation are described at :class:`TurbineMap`.
 
 from __future__ import annotations
 
-import csv
 from bisect import bisect_right
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 
 import numpy as np
 
+from ..constants import POUND_MASS
+from ..data import read_rows
 from ..errors import ModelRangeError
 
 #: lbm/s -> kg/s
-LBM_TO_KG = 0.45359237
+LBM_TO_KG = POUND_MASS
 
 
 @lru_cache(maxsize=None)
 def load_map_table(name: str):
     """Read a map CSV from enoise/data/f100 -> (Nc (n,), R (m,), Wc [kg/s] (n,m), PR, eff)."""
-    text = (files("enoise") / "data" / "f100" / name).read_text()
-    rows = [r for r in csv.reader(line for line in text.splitlines() if not line.startswith("#"))]
+    rows = read_rows("f100", name)
     header, body = rows[0], rows[1:]
     data = np.array([[float(v) for v in r] for r in body])
     nc = np.unique(data[:, header.index("Nc_map")])
@@ -200,8 +199,7 @@ def load_turbine_map_table(name: str):
     Returns (Np_map (n,) [% of the map design speed], PR_map (m,) [-], Wp_map (n, m) [map
     units], eff_map (n, m) [-]), speed lines in rows, pressure ratios in columns.
     """
-    text = (files("enoise") / "data" / "f100" / name).read_text()
-    rows = [r for r in csv.reader(line for line in text.splitlines() if not line.startswith("#"))]
+    rows = read_rows("f100", name)
     header, body = rows[0], rows[1:]
     data = np.array([[float(v) for v in r] for r in body])
     cn, cp = header.index("Np_map"), header.index("PR_map")

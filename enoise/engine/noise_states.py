@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from importlib.resources import files
 
+from ..constants import GAMMA, R_AIR
+from ..data import read_quantities
 from ..errors import ModelRangeError
 from ..noise.core_combustion import CombustorState
 from ..noise.heidmann_fan import FanState
@@ -26,9 +27,7 @@ from .gas_properties import R_s, gamma_s
 @lru_cache(maxsize=1)
 def fan_geometry() -> dict:
     """F100 fan data of enoise/data/f100/f100_fan_acoustic_geometry.csv as {quantity: value}."""
-    text = (files("enoise") / "data" / "f100" / "f100_fan_acoustic_geometry.csv").read_text()
-    rows = [ln.split(",") for ln in text.splitlines() if ln.strip() and not ln.startswith("#")][1:]
-    return {r[0]: float(r[1]) for r in rows}
+    return read_quantities("f100", "f100_fan_acoustic_geometry.csv")
 
 
 def _stations(output):
@@ -61,7 +60,7 @@ def fully_expanded_mach(output) -> float:
     return math.sqrt(2.0 / (g - 1.0) * (npr ** ((g - 1.0) / g) - 1.0))
 
 
-def fan_face_axial_mach(W, Tt, Pt, area, gamma=1.4, R=287.05287) -> float:
+def fan_face_axial_mach(W, Tt, Pt, area, gamma=GAMMA, R=R_AIR) -> float:
     """Subsonic axial Mach number from the flow function W sqrt(Tt)/(Pt A) (isentropic)."""
     target = W * math.sqrt(Tt) / (Pt * area)
     ex = -0.5 * (gamma + 1.0) / (gamma - 1.0)

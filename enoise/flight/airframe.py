@@ -23,12 +23,9 @@ from typing import Literal
 
 import numpy as np
 
+from ..constants import G0, LBF  # noqa: F401  (pound-force [N], standard gravity [m/s^2])
 from ..errors import ModelRangeError
 
-#: Pound-force [N].
-LBF = 4.4482216152605
-#: Standard gravity [m/s^2].
-G0 = 9.80665
 #: Book weight 20 500 lbf as a mass [kg] (Stevens & Lewis Table 3.5-1).
 BOOK_MASS = 20500.0 * LBF / G0
 #: Project default mass [kg] (the NLR E-NoiSE study's take-off mass).

@@ -14,12 +14,8 @@ is 11 190 kg; whether the inertia is scaled with mass is chosen in airframe.py
 
 from __future__ import annotations
 
-#: International foot [m].
-FOOT = 0.3048
-#: Slug [kg] (1 lbf s^2/ft = 4.4482216152605 N / 0.3048 m/s^2).
-SLUG = 4.4482216152605 / 0.3048
-#: Pound-force [N].
-POUND_FORCE = 4.4482216152605
+from ..constants import FOOT, POUND_FORCE, SLUG  # noqa: F401  (foot [m], lbf [N], slug [kg])
+
 #: slug ft^2 -> kg m^2.
 SLUG_FT2 = SLUG * FOOT**2
 

@@ -32,10 +32,10 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from dataclasses import dataclass, field
-from importlib.resources import files
 
 import numpy as np
 
+from ..data import read_text, split_rows
 from ..errors import ModelRangeError
 
 
@@ -204,15 +204,7 @@ def read_table_text(text: str, name: str = "table"):
     ``points`` is a list of 1-D arrays, one per axis, in the order (row, col[, page]);
     ``values`` has shape (n_row[, n_col[, n_page]]).
     """
-    comments, rows = [], []
-    for line in text.splitlines():
-        s = line.strip()
-        if not s:
-            continue
-        if s.startswith("#"):
-            comments.append(s[1:].strip())
-            continue
-        rows.append([c.strip() for c in s.split(",")])
+    comments, rows = split_rows(text)
     if not rows:
         raise ValueError(f"{name}: no data")
     head, body = rows[0], rows[1:]
@@ -254,7 +246,7 @@ def read_table_text(text: str, name: str = "table"):
 
 def data_text(filename: str) -> str:
     """Text of ``enoise/data/f16/<filename>`` via importlib.resources."""
-    return (files("enoise") / "data" / "f16" / filename).read_text(encoding="utf-8")
+    return read_text("f16", filename)
 
 
 def load_table(filename: str, grids=None) -> Table:

@@ -45,6 +45,7 @@ import numpy as np
 
 from .. import atmosphere
 from ..atmosphere import G0, P0, Atmosphere
+from ..constants import KT
 from ..errors import ModelRangeError
 from . import autopilot as ap
 from .airframe import DEFAULT_MASS, DEFAULT_XCG, f16_airframe
@@ -58,7 +59,6 @@ from .trim import (AILERON_LIMIT, ELEVATOR_LIMIT, RUDDER_LIMIT, TrimError, lift_
                    moment_balance_elevator, rigid_state, trim_level, trim_turn)
 from .vehicle import build_vehicle
 
-KT = 0.514444
 #: Height of the c.g. above the runway when the aircraft stands on its gear [m]; the headwind
 #: on the runway is taken there (F-16 c.g. height, about 2 m from the published side view).
 CG_HEIGHT_ON_GROUND = 2.0

@@ -59,6 +59,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..atmosphere import GAMMA, R_AIR
+from ..data import read_quantities
 from ..errors import ModelRangeError
 from .source_tables import check_spectrum_arguments, finite_number, read_table
 
@@ -97,11 +98,7 @@ class AirframeGeometry:
 
 def f16_geometry() -> AirframeGeometry:
     """F-16 geometry from enoise/data/f16/f16_airframe_noise_geometry.csv (sources in its header)."""
-    from importlib.resources import files
-
-    text = (files("enoise") / "data" / "f16" / "f16_airframe_noise_geometry.csv").read_text()
-    rows = [ln.split(",") for ln in text.splitlines() if ln.strip() and not ln.startswith("#")][1:]
-    values = {r[0]: float(r[1]) for r in rows}
+    values = read_quantities("f16", "f16_airframe_noise_geometry.csv")
     ints = ("flap_slots", "main_gear_count", "main_gear_wheels", "nose_gear_count", "nose_gear_wheels")
     return AirframeGeometry(**{k: (int(v) if k in ints else v) for k, v in values.items()})
 

@@ -30,11 +30,11 @@ range through :func:`absorption_warnings`.
 from __future__ import annotations
 
 from functools import lru_cache
-from importlib.resources import files
 from typing import Literal
 
 import numpy as np
 
+from ..data import read_table
 from ..errors import ModelRangeError
 from .bands import band_number
 
@@ -53,9 +53,7 @@ _SLACK = 1e-9
 
 
 def _read_csv(name: str) -> np.ndarray:
-    text = (files("enoise") / "data" / "propagation" / name).read_text()
-    rows = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
-    return np.array([[float(v) for v in line.split(",")] for line in rows[1:]])
+    return read_table("propagation", name)[1]
 
 
 @lru_cache(maxsize=1)

@@ -58,10 +58,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 
 import numpy as np
 
+from ..data import read_table
 from ..errors import ModelRangeError
 
 #: Acoustic power constant K of Zorumski eq. 3 [-].
@@ -76,10 +76,8 @@ TT_RATIO_HARD = (0.9, 8.0)
 TT_RATIO_TABLE = (1.0, 3.5)
 
 
-def _read_csv(name: str) -> tuple[list[str], np.ndarray]:
-    text = (files("enoise") / "data" / "jet_noise" / name).read_text()
-    rows = [ln.split(",") for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
-    return rows[0], np.array(rows[1:], dtype=float)
+def _read_csv(name: str) -> tuple[tuple[str, ...], np.ndarray]:
+    return read_table("jet_noise", name)
 
 
 @dataclass(frozen=True)

@@ -1,29 +1,14 @@
-"""Reading the CSV tables of the noise-source methods (enoise/data/<source>/*.csv).
+"""Shared pieces of the noise-source methods: argument checks and their tables.
 
-Each table file starts with '#' lines that name its report and table, then one header row of
-column names, then numbers.  Tables are read once (cached) with importlib.resources so that
-they ship inside the package and each FMU's resources.
+The tables (enoise/data/<source>/*.csv: '#' lines naming the report and table, one header row
+of column names, then numbers) are read by :func:`enoise.data.read_table`, re-exported here.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
-from importlib.resources import files
-
 import numpy as np
 
-
-@lru_cache(maxsize=None)
-def read_table(folder: str, name: str) -> tuple[tuple[str, ...], np.ndarray]:
-    """(column names, float array (n_rows, n_columns)) of enoise/data/<folder>/<name>."""
-    text = (files("enoise") / "data" / folder / name).read_text()
-    rows = [ln.split(",") for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
-    header = tuple(c.strip() for c in rows[0])
-    data = np.array(rows[1:], dtype=float)
-    if data.ndim != 2 or data.shape[1] != len(header):
-        raise ValueError(f"{folder}/{name}: malformed table")
-    data.setflags(write=False)
-    return header, data
+from ..data import read_table  # noqa: F401  (the package's one table reader, re-exported)
 
 
 def check_spectrum_arguments(source: str, f, theta) -> tuple[np.ndarray, np.ndarray]:

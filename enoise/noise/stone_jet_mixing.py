@@ -100,11 +100,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 
 import numpy as np
 
 from ..atmosphere import A0, RHO0
+from ..data import read_rows
 from ..errors import ModelRangeError
 
 #: Reference pressure [Pa].
@@ -173,9 +173,7 @@ class SpectrumTable:
 @lru_cache(maxsize=None)
 def load_table(filename: str) -> SpectrumTable:
     """Read one Stone spectrum table (CSV with '#' header lines naming its source)."""
-    text = (files("enoise") / "data" / "jet_noise" / filename).read_text()
-    rows = [line.split(",") for line in text.splitlines()
-            if line.strip() and not line.startswith("#")]
+    rows = read_rows("jet_noise", filename)
     header, body = rows[0], rows[1:]
     theta = np.array(header[1:], dtype=float)
     spectrum = [r for r in body if r[0] != "overall"]

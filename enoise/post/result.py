@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..constants import KT  # one knot [m/s]
+
 __all__ = ["ResultFolder", "load_result", "KT", "phase_groups", "combine_LA_max", "combine_SEL"]
 
-#: One knot [m/s].
-KT = 0.514444
 
 #: Phase names of the take-off procedure, by phase number (flight procedure segments).
 TAKEOFF_PHASE_NAMES = {1: "ground roll", 2: "rotation", 3: "first climb", 4: "clean-up",

@@ -22,9 +22,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from enoise.constants import KT
+
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
-KT = 0.514444
 
 
 @dataclass

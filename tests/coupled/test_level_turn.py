@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from enoise.constants import G0
 from enoise.contours import contour_area, lateral_asymmetry, track_asymmetry
 
-G0 = 9.80665
 GRID = {"noise.grid_spacing": 400.0, "noise.grid_x_min": -8000.0, "noise.grid_x_max": 8000.0,
         "noise.grid_y_min": -6000.0, "noise.grid_y_max": 6000.0}
 

@@ -7,11 +7,9 @@ Reference: R. W. Fenrich, "F100-PW-220 Engine Model", Stanford University 2015, 
 Tolerances: thrust 3 %, airflow 5 %, SFC 10 %.
 """
 
-import csv
-from importlib.resources import files
-
 import pytest
 
+from enoise.data import read_quantities
 from enoise.engine.cycle import design_point
 from enoise.engine.engine import F100Engine
 from enoise.engine.gas_properties import LHV_KEROSENE, enthalpy
@@ -20,9 +18,7 @@ SLS = dict(mach=0.0, altitude=0.0, p_amb=101325.0, T_amb=288.15)
 
 
 def published():
-    text = (files("enoise") / "data" / "f100" / "f100_pw220_published.csv").read_text()
-    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
-    return {r["quantity"]: float(r["value"]) for r in rows}
+    return read_quantities("f100", "f100_pw220_published.csv")
 
 
 @pytest.fixture(scope="module")

@@ -11,10 +11,9 @@ import math
 
 import pytest
 
+from enoise.constants import P0, R_AIR, T0
 from enoise.engine.installation import F16Installation
 
-R_AIR = 287.05287
-P0, T0 = 101325.0, 288.15
 
 
 def airflow_for_capture_ratio(ratio, V0, inst):

@@ -3,11 +3,9 @@
 import numpy as np
 import pytest
 
+from enoise.constants import FT, LBF
 from enoise.errors import ModelRangeError
 from enoise.flight import thrust_table as tt
-
-LBF = 4.4482216152605
-FT = 0.3048
 
 
 def test_sea_level_static_thrust():
