@@ -57,7 +57,7 @@ def test_golden_file_is_complete(golden):
 def test_fresh_run_matches_golden_trajectory(fresh, golden):
     """Every sample within the module docstring's tolerances (the worst of each printed)."""
     rows = np.array(golden_rows(fresh.ts), dtype=float)
-    assert abs(len(rows) - len(golden)) == 0, (len(rows), len(golden))
+    assert len(rows) == len(golden), (len(rows), len(golden))
     problems = []
     for j, name in enumerate(NAMES):
         diff = np.abs(rows[:, j] - golden[:, j])
@@ -67,9 +67,10 @@ def test_fresh_run_matches_golden_trajectory(fresh, golden):
             tol = np.zeros_like(diff)
         else:
             tol = np.full_like(diff, TOLERANCE[name])
-        k = int(np.argmax(diff - tol))
-        print(f"{name:9s} worst |fresh - golden| {diff.max():.3g} at t = {golden[k, 0]:.0f} s")
+        w = int(np.argmax(diff))
+        print(f"{name:9s} worst |fresh - golden| {diff[w]:.3g} at t = {golden[w, 0]:.0f} s")
         if np.any(diff > tol):
+            k = int(np.argmax(diff - tol))
             problems.append(f"{name} at t = {golden[k, 0]:.0f} s: fresh {rows[k, j]!r}, "
                             f"golden {golden[k, j]!r} (tolerance {tol[k]:.3g})")
     assert not problems, problems
