@@ -6,7 +6,7 @@ military (0.77) and maximum afterburner (1.0) over Mach 0-1 at 0, 10, 20, 30 and
 2nd ed. (2003), as carried by enoise.flight.thrust_table.  Prints the table points with the
 model's value and the difference, and writes one figure with a panel per power setting.
 
-The comparison and its tolerances are asserted in tests/physics/test_engine_off_design.py;
+The comparison and its tolerances are asserted in tests/physics/engine/test_off_design.py;
 this script only shows it.
 
 Run:  python -m examples.engine_vs_stevens_lewis [--out engine_vs_stevens_lewis.png]

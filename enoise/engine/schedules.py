@@ -21,7 +21,7 @@ Idle is the lowest fuel flow that satisfies every minimum-fuel limit of the cont
 With one S&L point calibrated per limit, the installed idle (with the inlet spillage drag
 of installation.py and the impulse mixer of mixer.py) follows the S&L idle table from
 -2,700 to +1,500 lbf within 0.45 of the SLS idle thrust at every point Mach 0-0.8 x
-0-40,000 ft (tests/physics/test_engine_off_design.py prints the table).
+0-40,000 ft (tests/physics/engine/test_off_design.py prints the table).
 The ground-idle nozzle opening A8_idle, its fade-out and the shape exponent k are stated
 assumptions (see the dataclass).
 

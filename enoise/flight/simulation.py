@@ -23,7 +23,8 @@ sea level (level/turn, where the runway datum is taken at sea level; these start
 ground track along +x). The output h (and altitude = h_runway + h) is never below 0: a
 touch of the gear just after lift-off (a spring-damper gear force acts then, 5 cm static
 deflection) shows in the state only, and it stays at mm level (1.5-2.9 mm measured for
-theta_climb 10-15 deg, throttle 0.74-1; test_flight_takeoff.py bounds it at 10 mm; below
+theta_climb 10-15 deg, throttle 0.74-1; tests/physics/flight/test_simulation_takeoff.py
+bounds it at 10 mm; below
 -0.5 m the model raises "hit the ground"). The clamp keeps the engine's altitude input and the
 noise source height non-negative; the thrust table is read at the same clamped altitude. The atmosphere is
 evaluated at the altitude h_runway + h; the headwind (air mass moving toward -x) at the
@@ -85,7 +86,7 @@ def cas_from_tas_scalar(V_t: float, T: float, p: float) -> float:
     CAS from impact pressure, eq. 3.85) in the same operation order on Python floats (the
     integrator's hot path; numpy's per-call overhead is ~10 us). Flight Mach above 1 or CAS
     above a0 go to enoise.atmosphere itself (Rayleigh pitot branch).
-    tests/physics/test_flight_equations_of_motion.py checks agreement to 1e-14."""
+    tests/physics/flight/test_equations_of_motion.py checks agreement to 1e-14."""
     g = atmosphere.GAMMA
     M = V_t / math.sqrt(g * atmosphere.R_AIR * T)
     if M <= 1.0:

@@ -102,7 +102,7 @@ class LeadingEdgeFlap:
         """Time derivatives of (alpha_lag, lef): the leading_edge_flap module's equations
         (lef_state_derivatives) evaluated on Python floats with the module's own constants
         (same arithmetic, without its array checks: this is the integrator's hot path;
-        tests/physics/test_flight_equations_of_motion.py checks equality)."""
+        tests/physics/flight/test_equations_of_motion.py checks equality)."""
         m = self._m
         alpha_lag, lef = float(states[0]), float(states[1])
         if not (p_static > 0.0 and qbar >= 0.0):

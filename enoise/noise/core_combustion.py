@@ -20,7 +20,7 @@ combustor inlet total pressure, dTt_turbine,design the total-temperature drop ac
 turbines at the engine design point. D(theta) (log10, SAE ARP876E Table 18 with Zorumski Table
 II) and S (log10 per 1/3-octave band, ARP876E Table 17 with Zorumski Table III) are in
 enoise/data/core_noise; both are normalised (mean of D over the sphere 0.95, sum of S over the
-bands 1.00, tests/physics/test_core_combustion.py), so Pi is the radiated acoustic power.
+bands 1.00, tests/physics/noise/test_core_combustion.py), so Pi is the radiated acoustic power.
 
 Frequency and Doppler: ``f`` are observed band centres; S is evaluated at the emitted
 frequency f_e = f (1 - M_0 cos theta) (same convention as :mod:`enoise.noise.jet_source`);

@@ -32,7 +32,7 @@ Components (Zorumski sec. 8.8 equation numbers as pyNA gives them):
 
 The leading-edge slat terms of the method are not built: the F-16's leading-edge flap is a
 plain hinged flap, not a slat (it stays in the clean-wing term). The directivities are
-normalised to a unit mean over the sphere (tests/physics/test_fink_airframe.py).
+normalised to a unit mean over the sphere (tests/physics/noise/test_fink_airframe.py).
 
 Angles and flight: theta is the polar emission angle from the flight direction (the inlet axis;
 cos^2(theta/2) peaks forward), phi the azimuth about the flight path, 0 in the vertical plane

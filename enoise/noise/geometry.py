@@ -11,7 +11,7 @@ Functions here take arrays and return arrays; all lengths in m, angles in rad.
 References
 ----------
 (Equation numbers of the books were not checked against printed copies; the formulas
-are elementary and each is tested in tests/physics/test_noise_geometry.py.)
+are elementary and each is tested in tests/physics/noise/test_geometry.py.)
 
 - Direction-cosine matrix of the 3-2-1 Euler sequence (Stevens, Lewis & Johnson,
   *Aircraft Control and Simulation*, 3rd ed. 2016, ch. 1): its first row is the body x

@@ -37,7 +37,7 @@ Two implementations of the same model:
   interpolations in dB (one row gather each, the same weight for all bands) and one
   ``exp`` per band, in float32, in cache-sized blocks of receivers.  The tabulation is
   exact at the nodes; the interpolation error is bounded by the tests
-  (tests/physics/test_noise_kernel.py: <= 0.2 dB on LA against :func:`exact_levels`).
+  (tests/physics/noise/test_kernel.py: <= 0.2 dB on LA against :func:`exact_levels`).
 
 Near field.  The source spectra are far-field laws (Stone; SAE ARP876) extrapolated to
 1 m; they mean nothing close to the jet.  Every function here that evaluates levels at
@@ -719,7 +719,7 @@ def grid_source_levels(receiver_x: np.ndarray, receiver_y: np.ndarray, receiver_
     -----
     The band sums of source term x propagation are interpolated in dB (module section
     "several sources"); the accuracy against :func:`exact_source_levels` is bounded by
-    tests/physics/test_noise_source_kernel.py, as that of :func:`grid_levels`.
+    tests/physics/noise/test_kernel_sources.py, as that of :func:`grid_levels`.
     """
     f32 = np.float32
     rx = np.asarray(receiver_x, dtype=f32)

@@ -23,7 +23,7 @@ exit area A9 to the ideal (fully expanding) area as long as A9/A8 stays below it
 the fully expanded Mach number equals the design Mach number of A9/A8 and the shock-associated
 noise vanishes (beta = |M_j^2 - M_d^2|^(1/2) ~ 1e-7 from the nozzle iteration, spectra below the
 kernel's level floor); it radiates only where the nozzle is at its area limit (high nozzle
-pressure ratios, e.g. full afterburner at Mach 1.2, 9 km; tests/physics/test_engine_noise_states.py).
+pressure ratios, e.g. full afterburner at Mach 1.2, 9 km; tests/physics/engine/test_noise_states.py).
 No public A9/A8 schedule of the real F100 convergent-divergent nozzle (whose exit area may
 follow the throat mechanically) was found, so none is modelled.
 

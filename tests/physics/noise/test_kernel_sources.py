@@ -18,7 +18,7 @@ from enoise.noise.delany_bazley import normalized_impedance
 from enoise.noise.geometry import azimuth_cosine, body_x_axis, body_z_axis
 from enoise.noise.iec61672_1 import a_weighting
 from enoise.noise.iso9613_1 import absorption_coefficient
-from tests.physics.test_noise_kernel import C, F, _grid, directive, isotropic
+from tests.physics.noise.test_kernel import C, F, _grid, directive, isotropic
 
 
 def grass():

@@ -15,7 +15,7 @@ from enoise.engine.engine import F100Engine
 from enoise.errors import ModelRangeError
 from enoise.flight.thrust_table import stevens_lewis_thrust_tables
 
-from .test_engine_design import check_balances
+from .test_cycle import check_balances
 
 SLS = dict(mach=0.0, altitude=0.0, p_amb=101325.0, T_amb=288.15)
 #: Table points checked: Mach 0-0.8 x altitude 0-40,000 ft (12.2 km).
