@@ -1,7 +1,7 @@
 """Wall time of a sweep of take-off cases: local worker processes (1 and 2) against a
 2-worker Dask LocalCluster.
 
-Run:  .venv/bin/python benchmarks/bench_sweep.py [--cases 8] [--spacing 500]
+Run:  python benchmarks/bench_sweep.py [--cases 8] [--spacing 500]
 
 The cases are scenarios/takeoff.toml's procedure with the second-segment KCAS and the climb
 throttle varied (250/300/350/275 KCAS at throttle 0.74, 250 KCAS at 0.40/0.60/0.50/0.70: the
@@ -27,7 +27,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-KT = 1852.0 / 3600.0
+from enoise.constants import KNOT as KT  # noqa: E402
+
 CASES = [(250, 0.74), (300, 0.74), (350, 0.74), (275, 0.74),
          (250, 0.40), (250, 0.60), (250, 0.50), (250, 0.70)]
 

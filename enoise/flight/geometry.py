@@ -8,18 +8,14 @@ and of the University of Minnesota F-16 model.  The same numbers are in NASA's D
 F16_inertia.dml (as reported by a public analysis of NASA TM-2015-218675's S-119 files).
 
 The book's inertia belongs to its 20 500 lbf (9299 kg) aircraft.  The project default mass
-is 11 190 kg (DESIGN.md); whether the inertia is scaled with mass is the dynamics
-engineer's choice (documented there); the values here are the book's, converted exactly.
+is 11 190 kg; whether the inertia is scaled with mass is chosen in airframe.py
+(documented there); the values here are the book's, converted exactly.
 """
 
 from __future__ import annotations
 
-#: International foot [m].
-FOOT = 0.3048
-#: Slug [kg] (1 lbf s^2/ft = 4.4482216152605 N / 0.3048 m/s^2).
-SLUG = 4.4482216152605 / 0.3048
-#: Pound-force [N].
-POUND_FORCE = 4.4482216152605
+from ..constants import FOOT, POUND_FORCE, SLUG  # noqa: F401  (foot [m], lbf [N], slug [kg])
+
 #: slug ft^2 -> kg m^2.
 SLUG_FT2 = SLUG * FOOT**2
 

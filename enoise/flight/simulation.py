@@ -5,7 +5,7 @@ aircraft on the runway (take-off), and then ``step(t, dt)`` advances it by one c
 step with a fixed internal RK4 step ``dt_internal`` (40 Hz default, a divisor of the usual
 communication steps 0.05/0.1 s; the take-off's position at 80 s changes by 4e-6 relative from
 0.025 s to 0.005 s) on the global grid n * dt_internal, independent of the communication step; phase changes of the procedure are
-checked after each internal step. ``outputs()`` returns the DESIGN.md F16Flight outputs.
+checked after each internal step. ``outputs()`` returns the F16Flight FMU's outputs.
 
 State vector (SI): 13 rigid-body states (:mod:`enoise.flight.equations_of_motion`), engine
 power [%] (S&L power lag), flap [rad], gear [0..1], five autopilot integrators (pitch,
@@ -23,7 +23,8 @@ sea level (level/turn, where the runway datum is taken at sea level; these start
 ground track along +x). The output h (and altitude = h_runway + h) is never below 0: a
 touch of the gear just after lift-off (a spring-damper gear force acts then, 5 cm static
 deflection) shows in the state only, and it stays at mm level (1.5-2.9 mm measured for
-theta_climb 10-15 deg, throttle 0.74-1; test_flight_takeoff.py bounds it at 10 mm; below
+theta_climb 10-15 deg, throttle 0.74-1; tests/physics/flight/test_simulation_takeoff.py
+bounds it at 10 mm; below
 -0.5 m the model raises "hit the ground"). The clamp keeps the engine's altitude input and the
 noise source height non-negative; the thrust table is read at the same clamped altitude. The atmosphere is
 evaluated at the altitude h_runway + h; the headwind (air mass moving toward -x) at the
@@ -45,6 +46,7 @@ import numpy as np
 
 from .. import atmosphere
 from ..atmosphere import G0, P0, Atmosphere
+from ..constants import KT
 from ..errors import ModelRangeError
 from . import autopilot as ap
 from .airframe import DEFAULT_MASS, DEFAULT_XCG, f16_airframe
@@ -59,7 +61,6 @@ from .trim import (AILERON_LIMIT, ELEVATOR_LIMIT, RUDDER_LIMIT, TrimError, lift_
                    moment_balance_elevator, rigid_state, trim_level, trim_turn)
 from .vehicle import build_vehicle
 
-KT = 0.514444
 #: Height of the c.g. above the runway when the aircraft stands on its gear [m]; the headwind
 #: on the runway is taken there (F-16 c.g. height, about 2 m from the published side view).
 CG_HEIGHT_ON_GROUND = 2.0
@@ -86,7 +87,7 @@ def cas_from_tas_scalar(V_t: float, T: float, p: float) -> float:
     CAS from impact pressure, eq. 3.85) in the same operation order on Python floats (the
     integrator's hot path; numpy's per-call overhead is ~10 us). Flight Mach above 1 or CAS
     above a0 go to enoise.atmosphere itself (Rayleigh pitot branch).
-    tests/physics/test_flight_equations_of_motion.py checks agreement to 1e-14."""
+    tests/physics/flight/test_equations_of_motion.py checks agreement to 1e-14."""
     g = atmosphere.GAMMA
     M = V_t / math.sqrt(g * atmosphere.R_AIR * T)
     if M <= 1.0:
@@ -105,7 +106,7 @@ THRUST_SOURCES = ("engine", "table")
 
 @dataclass(frozen=True)
 class F16Parameters:
-    """Parameters of the F16Flight model (DESIGN.md contract plus model options).
+    """Parameters of the F16Flight model (the F16Flight FMU's parameters plus model options).
 
     Parameters
     ----------
@@ -257,7 +258,7 @@ class F16Model:
         while not m.finished:
             m.step(n * 0.1, 0.1)          # engine source: m.step(t, dt, thrust=...)
             n += 1
-        out = m.outputs()                 # dict of the DESIGN.md outputs (SI)
+        out = m.outputs()                 # dict of the F16Flight outputs (SI)
         events = m.procedure.events       # phase_k: (t, x, h, V_t, V_cas) at entry
 
     Parameters
@@ -900,7 +901,7 @@ class F16Model:
         return self.t >= self.params.t_max - 1e-9 and not self.procedure.finished
 
     def outputs(self) -> dict:
-        """DESIGN.md F16Flight outputs (SI) at the current time, plus a few extras."""
+        """F16Flight outputs (SI) at the current time, plus a few extras."""
         s = dict(self.signals)
         s["phase"] = self.phase
         s["final_segment"] = bool(self.procedure.final_segment)

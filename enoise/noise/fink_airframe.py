@@ -32,7 +32,7 @@ Components (Zorumski sec. 8.8 equation numbers as pyNA gives them):
 
 The leading-edge slat terms of the method are not built: the F-16's leading-edge flap is a
 plain hinged flap, not a slat (it stays in the clean-wing term). The directivities are
-normalised to a unit mean over the sphere (tests/physics/test_fink_airframe.py).
+normalised to a unit mean over the sphere (tests/physics/noise/test_fink_airframe.py).
 
 Angles and flight: theta is the polar emission angle from the flight direction (the inlet axis;
 cos^2(theta/2) peaks forward), phi the azimuth about the flight path, 0 in the vertical plane
@@ -59,6 +59,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..atmosphere import GAMMA, R_AIR
+from ..data import read_quantities
 from ..errors import ModelRangeError
 from .source_tables import check_spectrum_arguments, finite_number, read_table
 
@@ -97,11 +98,7 @@ class AirframeGeometry:
 
 def f16_geometry() -> AirframeGeometry:
     """F-16 geometry from enoise/data/f16/f16_airframe_noise_geometry.csv (sources in its header)."""
-    from importlib.resources import files
-
-    text = (files("enoise") / "data" / "f16" / "f16_airframe_noise_geometry.csv").read_text()
-    rows = [ln.split(",") for ln in text.splitlines() if ln.strip() and not ln.startswith("#")][1:]
-    values = {r[0]: float(r[1]) for r in rows}
+    values = read_quantities("f16", "f16_airframe_noise_geometry.csv")
     ints = ("flap_slots", "main_gear_count", "main_gear_wheels", "nose_gear_count", "nose_gear_wheels")
     return AirframeGeometry(**{k: (int(v) if k in ints else v) for k, v in values.items()})
 

@@ -1,6 +1,7 @@
-"""Source-receiver geometry of straight rays over a flat ground (kernel engineer, issue 5).
+"""Source-receiver geometry of straight rays over a flat ground.
 
-Frame (DESIGN.md): earth frame, origin at brake release, ``x`` along the take-off
+Frame (as enoise.flight.equations_of_motion): earth frame, origin at brake release, ``x``
+along the take-off
 direction, ``y`` to the right, ``h`` up.  Attitude ``phi, theta, psi`` are the 3-2-1
 Euler angles of the body (x forward, y right, z down) relative to the local frame
 north = x, east = y, down = -h.
@@ -10,7 +11,7 @@ Functions here take arrays and return arrays; all lengths in m, angles in rad.
 References
 ----------
 (Equation numbers of the books were not checked against printed copies; the formulas
-are elementary and each is tested in tests/physics/test_noise_geometry.py.)
+are elementary and each is tested in tests/physics/noise/test_geometry.py.)
 
 - Direction-cosine matrix of the 3-2-1 Euler sequence (Stevens, Lewis & Johnson,
   *Aircraft Control and Simulation*, 3rd ed. 2016, ch. 1): its first row is the body x

@@ -100,11 +100,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 
 import numpy as np
 
 from ..atmosphere import A0, RHO0
+from ..data import read_rows
 from ..errors import ModelRangeError
 
 #: Reference pressure [Pa].
@@ -173,9 +173,7 @@ class SpectrumTable:
 @lru_cache(maxsize=None)
 def load_table(filename: str) -> SpectrumTable:
     """Read one Stone spectrum table (CSV with '#' header lines naming its source)."""
-    text = (files("enoise") / "data" / "jet_noise" / filename).read_text()
-    rows = [line.split(",") for line in text.splitlines()
-            if line.strip() and not line.startswith("#")]
+    rows = read_rows("jet_noise", filename)
     header, body = rows[0], rows[1:]
     theta = np.array(header[1:], dtype=float)
     spectrum = [r for r in body if r[0] != "overall"]
@@ -323,7 +321,7 @@ def stone_mean_square_pressure(f, theta, jet_velocity, jet_T_total, jet_density,
     components : tuple of str
         Any of "large_scale", "small_scale" (default both).
     distance : float
-        Far-field distance R [m] (the INTERFACES contract uses 1 m).
+        Far-field distance R [m] (jet_source.jet_mixing_spectrum uses 1 m).
     flight_effect : {"relative_velocity", "sae_arp876"}
         Flight-effect form (module docstring).
 
