@@ -15,9 +15,11 @@ Pressure loss: dP/P = lambda (W sqrt(T)/P)^2, lambda fixed at the design point (
 
 from __future__ import annotations
 
+from ._jit import jitable
 from .gas_properties import LHV_KEROSENE, T_from_h_s, cp_s, h_parts_s
 
 
+@jitable
 def fuel_air_increment_s(T_in, far_in, T_out, eta, lhv=LHV_KEROSENE):
     """Fuel added per unit air mass df [-] to go from T_in to T_out [K] (scalar)."""
     ha_i, hb_i = h_parts_s(T_in)
@@ -25,6 +27,7 @@ def fuel_air_increment_s(T_in, far_in, T_out, eta, lhv=LHV_KEROSENE):
     return ((1.0 + far_in) * (ha_o - ha_i) + far_in * (hb_o - hb_i)) / (eta * lhv - ha_o - hb_o)
 
 
+@jitable
 def burn_fuel_s(T_in, far_in, df, eta, lhv=LHV_KEROSENE, T_guess=1500.0):
     """Exit temperature [K] after adding df kg fuel per kg air at efficiency eta (scalar)."""
     ha_i, hb_i = h_parts_s(T_in)
@@ -43,6 +46,7 @@ def burn_fuel_s(T_in, far_in, df, eta, lhv=LHV_KEROSENE, T_guess=1500.0):
     return T
 
 
+@jitable
 def mix_s(W1, T1, f1, W2, T2, f2, T_guess=None):
     """Adiabatic mixing of two streams (W [kg/s], Tt [K], FAR) -> (W, Tt, FAR) (scalar).
 

@@ -17,9 +17,11 @@ from __future__ import annotations
 
 import math
 
+from ._jit import jitable
 from .gas_properties import R_s, T_from_h_s, T_from_phi_s, cp_s, h_s, phi_s
 
 
+@jitable
 def compress_s(Tt_in, PR, eff, far=0.0, T_guess=None):
     """Compression from Tt_in [K] over total pressure ratio PR at efficiency eff (scalar).
 
@@ -45,6 +47,7 @@ def corrected_flow(W, Tt, Pt):
     return W * math.sqrt(Tt / 288.15) / (Pt / 101325.0)
 
 
+@jitable
 def polytropic_efficiency_s(Tt_in, Tt_out, PR, far=0.0):
     """Polytropic efficiency R ln PR / (phi(Tt_out) - phi(Tt_in)) [-] (W&F F5.1.x form)."""
     return R_s(far) * math.log(PR) / (phi_s(Tt_out, far) - phi_s(Tt_in, far))

@@ -10,13 +10,17 @@ from __future__ import annotations
 
 import math
 
+from ._jit import jitable
 
+
+@jitable
 def loss_factor(dp_design, W, Tt, Pt):
     """Loss factor lambda = (dP/P)_design / (W sqrt(Tt)/Pt)^2_design [(Pa/(kg/s))^2/K]."""
     q = W * math.sqrt(Tt) / Pt
     return dp_design / (q * q)
 
 
+@jitable
 def duct_s(lam, W, Tt, Pt):
     """Exit total pressure [Pa] of a duct with loss factor lam (scalar)."""
     q = W * math.sqrt(Tt) / Pt

@@ -39,6 +39,7 @@ import math
 import numpy as np
 
 from ..errors import ModelRangeError
+from ._jit import jitable
 
 #: Walsh & Fletcher F3.23 coefficients for dry air, A0..A8 (cp), A9 (h), A10 (phi).
 A_AIR = (0.992313, 0.236688, -1.852148, 6.083152, -8.893933, 7.097112,
@@ -124,7 +125,10 @@ _H_FUEL_REF = _h_fuel_tz(_TZ_REF)
 # Tabulated kernels: the polynomials above sampled every 1 K from T_MIN to T_MAX and
 # interpolated by cubic Hermite polynomials that use the exact derivatives (cp for h, cp/T for
 # phi).  The interpolation error is below 1e-10 of the value (checked in the tests), and the
-# kernels are 2-3 times faster than evaluating the degree-9 polynomials in Python.
+# kernels are 2-3 times faster than evaluating the degree-9 polynomials.  The kernels are
+# plain Python for Python callers and compiled into the matching kernels (_jit.jitable); the
+# table is a (1 K cells, 16 coefficients) array: h_air, h_fuel, phi_air, phi_fuel, each
+# (f0, f0', c2, c3) of the cell polynomial in its local variable t = T - T_cell.
 _NT = int(T_MAX - T_MIN) + 1
 
 
@@ -148,14 +152,15 @@ def _build_tables():
                           (pa, ca[i] / T0, ca[i + 1] / T1), (pb, cb[i] / T0, cb[i + 1] / T1)):
             f0, f1 = f[i], f[i + 1]
             r += [f0, d0, 3.0 * (f1 - f0) - 2.0 * d0 - d1, 2.0 * (f0 - f1) + d0 + d1]
-        rows.append(tuple(r))
-    return tuple(rows)
+        rows.append(r)
+    return np.array(rows)
 
 
 _TAB = _build_tables()
 _IMAX = _NT - 2
 
 
+@jitable
 def _hcp_tab(T, x):
     """(h, cp) of the tabulated Hermite kernel, x = FAR/(1+FAR)."""
     u = T - T_MIN
@@ -171,6 +176,7 @@ def _hcp_tab(T, x):
     return h, c
 
 
+@jitable
 def _phicp_tab(T, x):
     """(phi, cp) of the tabulated Hermite kernel, x = FAR/(1+FAR)."""
     u = T - T_MIN
@@ -186,26 +192,31 @@ def _phicp_tab(T, x):
     return p, c
 
 
+@jitable
 def cp_s(T, far):
     """Specific heat at constant pressure [J/(kg K)], scalar kernel of :func:`cp`."""
     return _hcp_tab(T, far / (1.0 + far))[1]
 
 
+@jitable
 def h_s(T, far):
     """Specific enthalpy referred to 298.15 K [J/kg], scalar kernel of :func:`enthalpy`."""
     return _hcp_tab(T, far / (1.0 + far))[0]
 
 
+@jitable
 def phi_s(T, far):
     """Entropy function phi(T) = int cp/T dT [J/(kg K)], scalar kernel of :func:`entropy_function`."""
     return _phicp_tab(T, far / (1.0 + far))[0]
 
 
+@jitable
 def R_s(far):
     """Gas constant of the products [J/(kg K)], scalar kernel of :func:`gas_constant`."""
     return R_UNIVERSAL * (1.0 / M_AIR + far * (0.25 * Y_HC) / M_CHY) / (1.0 + far)
 
 
+@jitable
 def T_from_h_s(h, far, T_guess=1000.0):
     """Temperature [K] with h_s(T, far) = h, by Newton on dh/dT = cp (scalar kernel).
 
@@ -223,6 +234,7 @@ def T_from_h_s(h, far, T_guess=1000.0):
     return T
 
 
+@jitable
 def T_from_phi_s(phi, far, T_guess=1000.0):
     """Temperature [K] with phi_s(T, far) = phi, by Newton on dphi/dT = cp/T (scalar kernel)."""
     x = far / (1.0 + far)
@@ -236,6 +248,7 @@ def T_from_phi_s(phi, far, T_guess=1000.0):
     return T
 
 
+@jitable
 def isentropic_T_s(T1, pressure_ratio, far, T_guess=None):
     """Temperature [K] reached isentropically from T1 over P2/P1 = pressure_ratio (scalar)."""
     phi2 = phi_s(T1, far) + R_s(far) * math.log(pressure_ratio)
@@ -244,6 +257,7 @@ def isentropic_T_s(T1, pressure_ratio, far, T_guess=None):
     return T_from_phi_s(phi2, far, T_guess)
 
 
+@jitable
 def gamma_s(T, far):
     """Ratio of specific heats cp/(cp - R) [-] (scalar kernel)."""
     c = cp_s(T, far)
@@ -344,6 +358,7 @@ def isentropic_temperature(T1, pressure_ratio, far=0.0):
     return out
 
 
+@jitable
 def h_parts_s(T):
     """(h_air, h_fuel_correction) [J/kg] at T, both referred to 298.15 K (scalar kernel).
 

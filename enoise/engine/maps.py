@@ -33,7 +33,6 @@ ratio; their scaling and interpolation are described at :class:`TurbineMap`.
 from __future__ import annotations
 
 import csv
-from bisect import bisect_right
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib.resources import files
@@ -41,6 +40,7 @@ from importlib.resources import files
 import numpy as np
 
 from ..errors import ModelRangeError
+from ._jit import jitable
 
 #: lbm/s -> kg/s
 LBM_TO_KG = 0.45359237
@@ -96,7 +96,7 @@ class CompressorMap:
         wd = float(np.interp(self.R_design, rl, wc[j]))
         prd = float(np.interp(self.R_design, rl, pr[j]))
         ed = float(np.interp(self.R_design, rl, eff[j]))
-        object.__setattr__(self, "_nc", tuple(float(v) for v in nc))
+        object.__setattr__(self, "_nc", np.array(nc, dtype=float))
         object.__setattr__(self, "_r0", float(rl[0]))
         object.__setattr__(self, "_dr", float(rl[1] - rl[0]))
         object.__setattr__(self, "_nr", int(rl.size))
@@ -113,13 +113,14 @@ class CompressorMap:
                 row.append((float(w[i, j]), float(p[i, j]), float(e[i, j]),
                             float((w[i, jp] - w[i, jm]) / d), float((p[i, jp] - p[i, jm]) / d),
                             float((e[i, jp] - e[i, jm]) / d)))
-            rows.append(tuple(row))
-        object.__setattr__(self, "_tab", tuple(rows))
+            rows.append(row)
+        # (speed line, R node, [Wc, PR, eff, dWc/dR, dPR/dR, deff/dR] per R-cell)
+        object.__setattr__(self, "_tab", np.array(rows))
         object.__setattr__(self, "scale", (sw, spr, se))
 
     @property
     def speed_range(self):
-        return self._nc[0], self._nc[-1]
+        return float(self._nc[0]), float(self._nc[-1])
 
     @property
     def rline_range(self):
@@ -130,64 +131,86 @@ class CompressorMap:
         r1 = self._r0 + self._dr * (self._nr - 1)
         return (self._nc[0] - tol <= Nc <= self._nc[-1] + tol) and (self._r0 - tol <= R <= r1 + tol)
 
-    def _along_r(self, i, j, v):
-        """(Wc, PR, eff) on speed line i at R = R_j + v dR (cubic Hermite in R)."""
-        a = self._tab[i][j]
-        b = self._tab[i][j + 1]
-        v2 = v * v
-        v3 = v2 * v
-        h00 = 2.0 * v3 - 3.0 * v2 + 1.0
-        h10 = v3 - 2.0 * v2 + v
-        h01 = -2.0 * v3 + 3.0 * v2
-        h11 = v3 - v2
-        return (h00 * a[0] + h10 * a[3] + h01 * b[0] + h11 * b[3],
-                h00 * a[1] + h10 * a[4] + h01 * b[1] + h11 * b[4],
-                h00 * a[2] + h10 * a[5] + h01 * b[2] + h11 * b[5])
-
     def lookup(self, Nc, R):
         """Scaled (Wc [kg/s], PR [-], eff [-]) at relative corrected speed Nc and R-line R.
 
         Scalar, separable cubic Hermite (module docstring); extended beyond the table.
         """
-        nc = self._nc
-        n = len(nc)
-        i = 0
-        while i < n - 2 and Nc > nc[i + 1]:
-            i += 1
-        t = (R - self._r0) / self._dr
-        j = int(t) if t > 0.0 else 0
-        if j > self._nr - 2:
-            j = self._nr - 2
-        v = t - j
-        i0, i1 = i, i + 1
-        im, ip = max(i - 1, 0), min(i + 2, n - 1)
-        f0 = self._along_r(i0, j, v)
-        f1 = self._along_r(i1, j, v)
-        fm = f0 if im == i0 else self._along_r(im, j, v)
-        fp = f1 if ip == i1 else self._along_r(ip, j, v)
-        x0, x1 = nc[i0], nc[i1]
-        dx = x1 - x0
-        u = (Nc - x0) / dx
-        u2 = u * u
-        u3 = u2 * u
-        h00 = 2.0 * u3 - 3.0 * u2 + 1.0
-        h10 = (u3 - 2.0 * u2 + u) * dx
-        h01 = -2.0 * u3 + 3.0 * u2
-        h11 = (u3 - u2) * dx
-        sm = 1.0 / (nc[i1] - nc[im])
-        sp = 1.0 / (nc[ip] - nc[i0])
-        return tuple(h00 * f0[k] + h10 * (f1[k] - fm[k]) * sm + h01 * f1[k] + h11 * (fp[k] - f0[k]) * sp
-                     for k in range(3))
+        return compressor_lookup(self._nc, self._r0, self._dr, self._tab, Nc, R)
+
+    @property
+    def arrays(self):
+        """(speed nodes, first R-line, R-line step, coefficient table): the arguments of
+        :func:`compressor_lookup`."""
+        return self._nc, self._r0, self._dr, self._tab
 
     def lookup_checked(self, Nc, R):
         """:meth:`lookup` that raises ModelRangeError outside the tabulated map."""
+        self.check(Nc, R)
+        return self.lookup(Nc, R)
+
+    def check(self, Nc, R):
+        """Raise ModelRangeError when (Nc, R) lies outside the tabulated map."""
         if not self.in_range(Nc, R):
             lo, hi = self.speed_range
             r0, r1 = self.rline_range
             raise ModelRangeError(
                 f"map {self.table}: point Nc = {Nc:.4f}, R = {R:.4f} outside the tabulated range "
                 f"Nc {lo}..{hi}, R {r0}..{r1}")
-        return self.lookup(Nc, R)
+
+
+@jitable
+def _along_r(tab, i, j, v):
+    """(Wc, PR, eff) on speed line i at R = R_j + v dR (cubic Hermite in R)."""
+    v2 = v * v
+    v3 = v2 * v
+    h00 = 2.0 * v3 - 3.0 * v2 + 1.0
+    h10 = v3 - 2.0 * v2 + v
+    h01 = -2.0 * v3 + 3.0 * v2
+    h11 = v3 - v2
+    return (h00 * tab[i, j, 0] + h10 * tab[i, j, 3] + h01 * tab[i, j + 1, 0] + h11 * tab[i, j + 1, 3],
+            h00 * tab[i, j, 1] + h10 * tab[i, j, 4] + h01 * tab[i, j + 1, 1] + h11 * tab[i, j + 1, 4],
+            h00 * tab[i, j, 2] + h10 * tab[i, j, 5] + h01 * tab[i, j + 1, 2] + h11 * tab[i, j + 1, 5])
+
+
+@jitable
+def compressor_lookup(nc, r0, dr, tab, Nc, R):
+    """Scaled (Wc [kg/s], PR [-], eff [-]) of a compressor map at (Nc, R) (scalar).
+
+    nc: speed nodes (n,); r0, dr: first R-line and R step; tab (n, m, 6): per node Wc, PR,
+    eff and their slopes per R-cell (:class:`CompressorMap`).  Separable cubic Hermite
+    (module docstring), extended beyond the table by the edge cubics.
+    """
+    n = nc.shape[0]
+    nr = tab.shape[1]
+    i = 0
+    while i < n - 2 and Nc > nc[i + 1]:
+        i += 1
+    t = (R - r0) / dr
+    j = int(t) if t > 0.0 else 0
+    if j > nr - 2:
+        j = nr - 2
+    v = t - j
+    i0, i1 = i, i + 1
+    im, ip = max(i - 1, 0), min(i + 2, n - 1)
+    f0 = _along_r(tab, i0, j, v)
+    f1 = _along_r(tab, i1, j, v)
+    fm = f0 if im == i0 else _along_r(tab, im, j, v)
+    fp = f1 if ip == i1 else _along_r(tab, ip, j, v)
+    x0, x1 = nc[i0], nc[i1]
+    dx = x1 - x0
+    u = (Nc - x0) / dx
+    u2 = u * u
+    u3 = u2 * u
+    h00 = 2.0 * u3 - 3.0 * u2 + 1.0
+    h10 = (u3 - 2.0 * u2 + u) * dx
+    h01 = -2.0 * u3 + 3.0 * u2
+    h11 = (u3 - u2) * dx
+    sm = 1.0 / (nc[i1] - nc[im])
+    sp = 1.0 / (nc[ip] - nc[i0])
+    return (h00 * f0[0] + h10 * (f1[0] - fm[0]) * sm + h01 * f1[0] + h11 * (fp[0] - f0[0]) * sp,
+            h00 * f0[1] + h10 * (f1[1] - fm[1]) * sm + h01 * f1[1] + h11 * (fp[1] - f0[1]) * sp,
+            h00 * f0[2] + h10 * (f1[2] - fm[2]) * sm + h01 * f1[2] + h11 * (fp[2] - f0[2]) * sp)
 
 
 # ----------------------------------------------------------------------------------------
@@ -296,8 +319,8 @@ class TurbineMap:
             w = [float(v) * s_w for v in wp[k]]
             e = [float(v) * s_e for v in eff[k]]
             tab.append(tuple(zip(w, e, _node_slopes(p_nodes, w), _node_slopes(p_nodes, e))))
-        object.__setattr__(self, "_n", n_nodes)
-        object.__setattr__(self, "_p", p_nodes)
+        object.__setattr__(self, "_n", np.array(n_nodes))
+        object.__setattr__(self, "_p", np.array(p_nodes))
         # per speed line, polynomial pieces in a local variable s: piece 0 = linear continuation
         # below the table (s = PR - PR_0), pieces 1..m-1 = the Hermite cubics of the cells
         # (s = fraction of the cell), piece m = linear continuation above (s = PR - PR_last);
@@ -313,8 +336,9 @@ class TurbineMap:
                     cub += [f0, m0, 3.0 * (f1 - f0) - 2.0 * m0 - m1, 2.0 * (f0 - f1) + m0 + m1]
                 pieces.append(tuple(cub))
             pieces.append((row[-1][0], row[-1][2], 0.0, 0.0, row[-1][1], row[-1][3], 0.0, 0.0))
-            poly.append(tuple(pieces))
-        object.__setattr__(self, "_poly", tuple(poly))
+            poly.append(pieces)
+        # (speed line, piece, 8 coefficients)
+        object.__setattr__(self, "_poly", np.array(poly))
         object.__setattr__(self, "scale", (s_n, s_pr, s_w, s_e))
         pr_low = float(prs[0]) if self.PR_map_min_checked is None else self.PR_map_min_checked
         if not 1.0 < pr_low <= float(prs[0]):
@@ -325,22 +349,22 @@ class TurbineMap:
     @property
     def speed_range(self):
         """Tabulated corrected speeds (relative to design) [-]."""
-        return self._n[0], self._n[-1]
+        return float(self._n[0]), float(self._n[-1])
 
     @property
     def pr_range(self):
         """Tabulated (scaled) expansion ratios [-]."""
-        return self._p[0], self._p[-1]
+        return float(self._p[0]), float(self._p[-1])
 
     @property
     def pr_range_checked(self):
         """(Scaled) expansion ratios accepted for a converged point [-] (class docstring)."""
-        return self._p_low, self._p[-1]
+        return self._p_low, float(self._p[-1])
 
     @property
     def pr_table_min(self) -> float:
         """Lowest tabulated (scaled) expansion ratio [-]."""
-        return self._p[0]
+        return float(self._p[0])
 
     def below_table(self, PR) -> bool:
         """True when the (scaled) expansion ratio PR lies below the table's lowest node, on the
@@ -355,68 +379,87 @@ class TurbineMap:
     def lookup(self, Np, PR):
         """Scaled (Wp [kg/s K^0.5/Pa], eff [-]) at relative corrected speed Np and expansion
         ratio PR (scalar; class docstring; continued linearly beyond the table)."""
-        p = self._p
-        if PR <= p[0]:
-            q, s = 0, PR - p[0]
-        elif PR >= p[-1]:
-            q, s = len(p), PR - p[-1]
-        else:
-            q = bisect_right(p, PR)
-            s = (PR - p[q - 1]) / (p[q] - p[q - 1])
-        nn = self._n
-        n = len(nn)
-        poly = self._poly
-        if Np <= nn[0] or Np >= nn[-1]:   # linear continuation in speed (one-sided edge slope)
-            k0, k1 = (0, 1) if Np <= nn[0] else (n - 1, n - 2)
-            c = poly[k0][q]
-            w0 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-            e0 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
-            c = poly[k1][q]
-            w1 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-            e1 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
-            u = (Np - nn[k0]) / (nn[k1] - nn[k0])
-            return w0 + (w1 - w0) * u, e0 + (e1 - e0) * u
-        i = 1
-        while Np > nn[i]:
-            i += 1
-        i0, i1 = i - 1, i
-        im, ip = max(i0 - 1, 0), min(i1 + 1, n - 1)
-        c = poly[i0][q]
-        w0 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-        e0 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
-        c = poly[i1][q]
-        w1 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-        e1 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
-        if im == i0:
-            wm, em = w0, e0
-        else:
-            c = poly[im][q]
-            wm = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-            em = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
-        if ip == i1:
-            wp, ep = w1, e1
-        else:
-            c = poly[ip][q]
-            wp = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
-            ep = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
-        x0, x1 = nn[i0], nn[i1]
-        dx = x1 - x0
-        u = (Np - x0) / dx
-        u2 = u * u
-        u3 = u2 * u
-        h00 = 2.0 * u3 - 3.0 * u2 + 1.0
-        h10 = (u3 - 2.0 * u2 + u) * dx / (x1 - nn[im])
-        h01 = -2.0 * u3 + 3.0 * u2
-        h11 = (u3 - u2) * dx / (nn[ip] - x0)
-        return (h00 * w0 + h10 * (w1 - wm) + h01 * w1 + h11 * (wp - w0),
-                h00 * e0 + h10 * (e1 - em) + h01 * e1 + h11 * (ep - e0))
+        return turbine_lookup(self._n, self._p, self._poly, Np, PR)
+
+    @property
+    def arrays(self):
+        """(speed nodes, pressure-ratio nodes, polynomial pieces): the arguments of
+        :func:`turbine_lookup`."""
+        return self._n, self._p, self._poly
 
     def lookup_checked(self, Np, PR):
         """:meth:`lookup` that raises ModelRangeError outside the tabulated map."""
+        self.check(Np, PR)
+        return self.lookup(Np, PR)
+
+    def check(self, Np, PR):
+        """Raise ModelRangeError when (Np, PR) lies outside the checked range."""
         if not self.in_range(Np, PR):
             n0, n1 = self.speed_range
             p0, p1 = self.pr_range_checked
             raise ModelRangeError(
                 f"map {self.table}: point Np = {Np:.4f}, PR = {PR:.4f} outside the checked range "
                 f"Np {n0:.3f}..{n1:.3f}, PR {p0:.4f}..{p1:.4f}")
-        return self.lookup(Np, PR)
+
+
+@jitable
+def turbine_lookup(nn, p, poly, Np, PR):
+    """Scaled (Wp [kg/s K^0.5/Pa], eff [-]) of a turbine map at (Np, PR) (scalar).
+
+    nn (n,): speed nodes; p (m,): pressure-ratio nodes; poly (n, m + 1, 8): per speed line the
+    polynomial pieces in PR (:class:`TurbineMap`): cubic Hermite along the speed lines, cubic
+    Hermite across them, continued linearly beyond the table.
+    """
+    m = p.shape[0]
+    if PR <= p[0]:
+        q, s = 0, PR - p[0]
+    elif PR >= p[m - 1]:
+        q, s = m, PR - p[m - 1]
+    else:
+        q = int(np.searchsorted(p, PR, side="right"))
+        s = (PR - p[q - 1]) / (p[q] - p[q - 1])
+    n = nn.shape[0]
+    if Np <= nn[0] or Np >= nn[n - 1]:   # linear continuation in speed (one-sided edge slope)
+        k0, k1 = (0, 1) if Np <= nn[0] else (n - 1, n - 2)
+        c = poly[k0, q]
+        w0 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        e0 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
+        c = poly[k1, q]
+        w1 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        e1 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
+        u = (Np - nn[k0]) / (nn[k1] - nn[k0])
+        return w0 + (w1 - w0) * u, e0 + (e1 - e0) * u
+    i = 1
+    while Np > nn[i]:
+        i += 1
+    i0, i1 = i - 1, i
+    im, ip = max(i0 - 1, 0), min(i1 + 1, n - 1)
+    c = poly[i0, q]
+    w0 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+    e0 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
+    c = poly[i1, q]
+    w1 = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+    e1 = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
+    if im == i0:
+        wm, em = w0, e0
+    else:
+        c = poly[im, q]
+        wm = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        em = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
+    if ip == i1:
+        wp, ep = w1, e1
+    else:
+        c = poly[ip, q]
+        wp = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        ep = c[4] + s * (c[5] + s * (c[6] + s * c[7]))
+    x0, x1 = nn[i0], nn[i1]
+    dx = x1 - x0
+    u = (Np - x0) / dx
+    u2 = u * u
+    u3 = u2 * u
+    h00 = 2.0 * u3 - 3.0 * u2 + 1.0
+    h10 = (u3 - 2.0 * u2 + u) * dx / (x1 - nn[im])
+    h01 = -2.0 * u3 + 3.0 * u2
+    h11 = (u3 - u2) * dx / (nn[ip] - x0)
+    return (h00 * w0 + h10 * (w1 - wm) + h01 * w1 + h11 * (wp - w0),
+            h00 * e0 + h10 * (e1 - em) + h01 * e1 + h11 * (ep - e0))

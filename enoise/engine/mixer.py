@@ -21,14 +21,17 @@ from __future__ import annotations
 
 import math
 
+from ._jit import jitable
 from .gas_properties import R_s, gamma_s
 
 
+@jitable
 def flow_function_s(M, g, R):
     """Q(M) = W sqrt(Tt)/(A Pt) [sqrt(K) s/m] for Mach M, gamma g, gas constant R (scalar)."""
     return M * math.sqrt(g / R) * (1.0 + 0.5 * (g - 1.0) * M * M) ** (-0.5 * (g + 1.0) / (g - 1.0))
 
 
+@jitable
 def mach_from_flow_s(q, g, R, M_guess=0.4):
     """Subsonic Mach number with Q(M) = q (Newton; returns at most 1 when q exceeds choking)."""
     M = M_guess
@@ -53,22 +56,26 @@ def mach_from_flow_s(q, g, R, M_guess=0.4):
     return M
 
 
+@jitable
 def static_pressure_s(Pt, M, g):
     """Ps = Pt (1 + (g-1)/2 M^2)^(-g/(g-1)) [Pa] (scalar)."""
     return Pt * (1.0 + 0.5 * (g - 1.0) * M * M) ** (-g / (g - 1.0))
 
 
+@jitable
 def mach_from_pressure_ratio_s(Pt_over_Ps, g):
     """Mach number from Pt/Ps (isentropic, frozen gamma)."""
     return math.sqrt(max(0.0, 2.0 / (g - 1.0) * (Pt_over_Ps ** ((g - 1.0) / g) - 1.0)))
 
 
+@jitable
 def impulse_s(Ps, A, M, g):
     """Stream impulse Ps A (1 + gamma M^2) [N] of a uniform stream (scalar) (Mattingly,
     Elements of Propulsion, 2006: impulse function I = P A + W V)."""
     return Ps * A * (1.0 + g * M * M)
 
 
+@jitable
 def mixed_out_mach_s(W, Tt, impulse, g, R):
     """Subsonic Mach number of a uniform stream with mass flow W [kg/s], total temperature
     Tt [K] and impulse [N] (scalar); returns 1 when no subsonic stream carries them.
@@ -87,6 +94,7 @@ def mixed_out_mach_s(W, Tt, impulse, g, R):
     return math.sqrt(y) if y < 1.0 else 1.0
 
 
+@jitable
 def constant_area_mixer_s(A16, Pt16, Tt16, A5, Pt5, Tt5, far5, Ps, W6, Tt6, far6):
     """Mixed-out total pressure Pt6 [Pa] and Mach number M6 of a constant-area mixer (scalar).
 

@@ -23,15 +23,18 @@ from __future__ import annotations
 import math
 
 from ..errors import ModelRangeError
+from ._jit import jitable
 from .gas_properties import T_MAX, T_MIN, R_s, T_from_h_s, T_from_phi_s, gamma_s, h_s, phi_s
 from .mixer import flow_function_s, mach_from_pressure_ratio_s
 
 
+@jitable
 def critical_pressure_ratio_s(g):
     """Pt/p at M = 1, ((g+1)/2)^(g/(g-1)) (scalar)."""
     return (0.5 * (g + 1.0)) ** (g / (g - 1.0))
 
 
+@jitable
 def throat_flow_s(A8, Pt, Tt, far, p_amb, Cd):
     """Mass flow [kg/s] through the throat of area A8 [m2] (scalar, see module docstring)."""
     g = gamma_s(Tt, far)
@@ -46,11 +49,13 @@ def throat_flow_s(A8, Pt, Tt, far, p_amb, Cd):
     return Cd * A8 * Pt * flow_function_s(M, g, R) / math.sqrt(Tt)
 
 
+@jitable
 def area_ratio_s(M, g):
     """Isentropic A/A* at Mach M (frozen gamma)."""
     return (1.0 / M) * ((2.0 / (g + 1.0)) * (1.0 + 0.5 * (g - 1.0) * M * M)) ** (0.5 * (g + 1.0) / (g - 1.0))
 
 
+@jitable
 def supersonic_mach_from_area_ratio_s(ar, g):
     """Supersonic root of A/A*(M) = ar (Newton on ln A/A*)."""
     M = 1.0 + 1.2 * math.sqrt(ar - 1.0) + 0.1
@@ -67,6 +72,7 @@ def supersonic_mach_from_area_ratio_s(ar, g):
     return M
 
 
+@jitable
 def expand_to_pressure_s(Tt, Pt, far, p, Cv):
     """Velocity [m/s] and static temperature [K] after expansion Pt -> p with coefficient Cv."""
     R = R_s(far)

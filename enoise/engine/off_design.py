@@ -44,11 +44,13 @@ import time
 import numpy as np
 
 from ..errors import ConvergenceError, ModelRangeError
+from ._jit import jitable, kernel
 from .combustor import fuel_air_increment_s, mix_s
 from .compressor import compress_s
 from .cycle import P_SLS, T_SLS, DesignPoint
 from .duct import duct_s
 from .gas_properties import T_MAX, T_MIN, R_s, gamma_s
+from .maps import compressor_lookup, turbine_lookup
 from .mixer import constant_area_mixer_s, flow_function_s, mach_from_pressure_ratio_s
 from .nozzle import throat_flow_s
 from .turbine import expand_s
@@ -76,6 +78,7 @@ _LOWER = np.array([0.30, 0.3, 0.30, 0.3, 0.05, 1.05, 1.02, 0.25, 0.2])
 _UPPER = np.array([1.25, 3.3, 1.25, 3.3, 5.0, 8.0, 8.0, 1.35, 1.2])
 
 
+@jitable
 def mixer_entry_flow_s(A, Pt, Ps, Tt, far):
     """Flow [kg/s] and Mach number of a mixer entry stream at static pressure Ps (scalar).
 
@@ -151,14 +154,14 @@ class GasGenerator:
         s = design.state
         self.x_design = np.array([1.0, design.fan.R_design, 1.0, design.hpc.R_design, 1.0,
                                   s["pr_hpt"], s["pr_lpt"], 1.0, s["Ps5"] / s["Pt13"]])
-        # constants as attributes for fast local access
-        self._c = (design.fan, design.hpc, p.bpr, p.T4, p.ngv_share * p.cool_hpt,
-                   (1.0 - p.ngv_share) * p.cool_hpt, p.cool_lpt, p.eff_burner, p.lhv,
-                   design.lam_burner, design.hpt, design.lpt, p.eff_mech, s["Tt41"], s["Tt45"],
-                   design.lam_lpt_exit, design.lam_bypass, design.A16, design.A5, p.mix_loss,
-                   p.ab_dp_dry, design.A8, p.nozzle_cd, design.Tt13)
-        self._norm = design.norms
-        self._Pt3_design = s["Pt3"]
+        consts = np.array([p.bpr, p.T4, p.ngv_share * p.cool_hpt, (1.0 - p.ngv_share) * p.cool_hpt,
+                           p.cool_lpt, p.eff_burner, p.lhv, design.lam_burner, p.eff_mech,
+                           s["Tt41"], s["Tt45"], design.lam_lpt_exit, design.lam_bypass, design.A16,
+                           design.A5, p.mix_loss, p.ab_dp_dry, design.A8, p.nozzle_cd, design.Tt13,
+                           *design.norms, s["Pt3"]], dtype=float)
+        #: Arguments of the compiled kernels: constants (layout of evaluate_kernel) and maps.
+        self.kernel_data = (consts, *design.fan.arrays, *design.hpc.arrays, *design.hpt.arrays,
+                            *design.lpt.arrays)
 
     # ------------------------------------------------------------------------------------
     def evaluate(self, x, oc, n_physical=None, full=False):
@@ -173,104 +176,25 @@ class GasGenerator:
             In the transient form, relative physical spool speeds; Nc1 and Nc2 of x are then
             ignored and computed from them.
         full : bool
-            Also return a dict of every station value.
+            Also return a dict of every station value (names: STATION_NAMES).
 
         Returns
         -------
         (e0..e6, e_T4, e_nc1, Wf, P_surplus_HP [W], P_surplus_LP [W], e_R1max, e_core_mixer,
         e_Pt3min), positions I_T4..I_PT3, or, with full, plus dict.
         """
-        (fan, hpc, bpr_d, T4d, c_ngv, c_rot, c_lpt, eta_b, lhv, lam_b, hpt, lpt, eta_m,
-         Tt41d, Tt45d, lam_5, lam_byp, A16, A5, mix_loss, ab_dp, A8d, cd, Tt13d) = self._c
-        nW25, nW41, nPhpc, nW45, nPfan, nW6, nWf = self._norm
-        Pt3d = self._Pt3_design
-        Tt2, Pt2, p_amb, nc1_cmd, a8_rel, t4_max, bleed, p_ext, pt3_min = oc
-        if type(x) is np.ndarray:
-            x = x.tolist()     # Python floats: numpy scalars would slow every operation
-        nc1, r1, nc2, r2, bprr, prh, prl, t4r, psr = x
-        sq_th2 = math.sqrt(Tt2 / T_SLS)
-        if n_physical is not None:
-            nc1 = n_physical[0] / sq_th2
-        # fan
-        wc2, prf, ef = fan.lookup(nc1, r1)
-        W2 = wc2 * (Pt2 / P_SLS) / sq_th2
-        Tt13, dh_f = compress_s(Tt2, prf, ef)
-        Pt13 = Pt2 * prf
-        bpr = bprr * bpr_d
-        W25 = W2 / (1.0 + bpr)
-        W13 = W2 - W25
-        # HPC
-        sq_th13 = math.sqrt(Tt13 / Tt13d)
-        if n_physical is not None:
-            nc2 = n_physical[1] / sq_th13
-        wc25, prc, ec = hpc.lookup(nc2, r2)
-        W25m = wc25 * (Pt13 / P_SLS) / math.sqrt(Tt13 / T_SLS)
-        e0 = (W25m - W25) / nW25
-        Tt3, dh_c = compress_s(Tt13, prc, ec)
-        Pt3 = Pt13 * prc
-        W_ngv = c_ngv * W25
-        W_rot = c_rot * W25
-        W_lpt = c_lpt * W25
-        W3 = W25 - W_ngv - W_rot - W_lpt - bleed * W25
-        # combustor
-        T4 = t4r * T4d
-        df = fuel_air_increment_s(Tt3, 0.0, T4, eta_b, lhv)
-        Wf = df * W3
-        Pt4 = duct_s(lam_b, W3, Tt3, Pt3)
-        W41, Tt41, far41 = mix_s(W3 + Wf, T4, df, W_ngv, Tt3, 0.0)
-        # HPT: map at the corrected speed N2 / sqrt(Tt41 / Tt41_d)
-        np_h = (nc2 * sq_th13 if n_physical is None else n_physical[1]) / math.sqrt(Tt41 / Tt41d)
-        wp_h, e_hpt = hpt.lookup(np_h, prh)
-        e1 = (wp_h * Pt4 / math.sqrt(Tt41) - W41) / nW41
-        Tt44, dh_h = expand_s(Tt41, prh, e_hpt, far41)
-        P_hpc = W25 * dh_c
-        surplus_hp = eta_m * W41 * dh_h - P_hpc - p_ext
-        e2 = surplus_hp / nPhpc
-        Pt44 = Pt4 / prh
-        W45, Tt45, far45 = mix_s(W41, Tt44, far41, W_rot, Tt3, 0.0)
-        # LPT: map at the corrected speed N1 / sqrt(Tt45 / Tt45_d)
-        np_l = (nc1 * sq_th2 if n_physical is None else n_physical[0]) / math.sqrt(Tt45 / Tt45d)
-        wp_l, e_lpt = lpt.lookup(np_l, prl)
-        e3 = (wp_l * Pt44 / math.sqrt(Tt45) - W45) / nW45
-        Tt5, dh_l = expand_s(Tt45, prl, e_lpt, far45)
-        P_fan = W2 * dh_f
-        surplus_lp = eta_m * W45 * dh_l - P_fan
-        e4 = surplus_lp / nPfan
-        Pt5 = Pt44 / prl
-        W5, Tt5m, far5 = mix_s(W45, Tt5, far45, W_lpt, Tt3, 0.0)
-        Pt5m = duct_s(lam_5, W5, Tt5m, Pt5)
-        # bypass duct and mixer
-        Pt16 = duct_s(lam_byp, W13, Tt13, Pt13)
-        Ps = psr * Pt13
-        W16, M16 = mixer_entry_flow_s(A16, Pt16, Ps, Tt13, 0.0)
-        e5 = (W16 - W13) / nW6
-        W5a, M5 = mixer_entry_flow_s(A5, Pt5m, Ps, Tt5m, far5)
-        e8m = (W5a - W5) / nW6
-        W6, Tt6, far6 = mix_s(W13, Tt13, 0.0, W5, Tt5m, far5, 0.5 * (Tt13 + Tt5m))
-        Pt6, M6 = constant_area_mixer_s(A16, Pt16, Tt13, A5, Pt5m, Tt5m, far5, Ps, W6, Tt6, far6)
-        Pt6 *= 1.0 - mix_loss
-        Pt7 = Pt6 * (1.0 - ab_dp)
-        W8 = throat_flow_s(A8d * a8_rel, Pt7, Tt6, far6, p_amb, cd)
-        e6 = (W8 - W6) / nW6
-        e_t4 = (T4 - t4_max) / T4d
-        e_nc1 = nc1 - nc1_cmd
-        e_r1 = r1 - FAN_R_MAX
-        e_pt3 = (Pt3 - pt3_min) / Pt3d
-        out = (e0, e1, e2, e3, e4, e5, e6, e_t4, e_nc1, Wf, surplus_hp, surplus_lp, e_r1, e8m, e_pt3)
+        xa = np.array(x, dtype=float)
+        oa = np.array(oc, dtype=float)
+        if n_physical is None:
+            r = evaluate_kernel(xa, oa, False, 0.0, 0.0, self.kernel_data, full)
+        else:
+            r = evaluate_kernel(xa, oa, True, float(n_physical[0]), float(n_physical[1]),
+                                self.kernel_data, full)
+        r = r.tolist()
+        out = tuple(r[:N_RESIDUALS])
         if not full:
             return out
-        st = dict(Nc1=nc1, R1=r1, Nc2=nc2, R2=r2, bpr=bpr, pr_hpt=prh, pr_lpt=prl, T4=T4,
-                  Tt2=Tt2, Pt2=Pt2, p_amb=p_amb, W2=W2, fan_pr=prf, fan_eff=ef, Tt13=Tt13,
-                  Pt13=Pt13, W25=W25, W13=W13, W25_map=W25m, hpc_pr=prc, hpc_eff=ec, Tt3=Tt3,
-                  Pt3=Pt3, W3=W3, W_bleed=bleed * W25, W_ngv=W_ngv, W_rot=W_rot, W_lpt=W_lpt,
-                  Wf=Wf, far4=df, Pt4=Pt4, W41=W41, Tt41=Tt41, far41=far41, Tt44=Tt44, Pt44=Pt44,
-                  W45=W45, Tt45=Tt45, far45=far45, Tt5=Tt5m, Pt5=Pt5m, W5=W5, far5=far5,
-                  Pt16=Pt16, M16=M16, Ps16=Ps, M5=M5, M6=M6, Ps5=Ps, W6=W6, Tt6=Tt6, Pt6=Pt6, far6=far6,
-                  Pt7_dry=Pt7, W8_dry=W8, A8_dry=A8d * a8_rel, P_fan=P_fan, P_hpc=P_hpc,
-                  P_hpt=W41 * dh_h, P_lpt=W45 * dh_l, P_ext=p_ext, surplus_hp=surplus_hp,
-                  surplus_lp=surplus_lp, eta_mech=eta_m, overall_pr=Pt3 / Pt2)
-        st.update(Np_hpt=np_h, hpt_eff=e_hpt, Np_lpt=np_l, lpt_eff=e_lpt)
-        return out, st
+        return out, dict(zip(STATION_NAMES, r[N_RESIDUALS:]))
 
     # ------------------------------------------------------------------------------------
     def steady_residual(self, x, oc, control):
@@ -286,10 +210,10 @@ class GasGenerator:
 
     def check_stations(self, x, st, oc):
         """:meth:`check_range` with the station values st already evaluated at x."""
-        self.design.fan.lookup_checked(st["Nc1"], st["R1"])
-        self.design.hpc.lookup_checked(st["Nc2"], st["R2"])
-        self.design.hpt.lookup_checked(st["Np_hpt"], st["pr_hpt"])
-        self.design.lpt.lookup_checked(st["Np_lpt"], st["pr_lpt"])
+        self.design.fan.check(st["Nc1"], st["R1"])
+        self.design.hpc.check(st["Nc2"], st["R2"])
+        self.design.hpt.check(st["Np_hpt"], st["pr_hpt"])
+        self.design.lpt.check(st["Np_lpt"], st["pr_lpt"])
         for name in ("Tt2", "Tt13", "Tt3", "T4", "Tt41", "Tt44", "Tt45", "Tt5", "Tt6"):
             if not T_MIN <= st[name] <= T_MAX:
                 raise ModelRangeError(f"{name} = {st[name]:.1f} K outside the gas-property range "
@@ -298,6 +222,373 @@ class GasGenerator:
             if not 0.0 <= st[name] <= 1.0:
                 raise ModelRangeError(f"mixer entry Mach number {name} = {st[name]:.3f} outside "
                                       f"0..1 (reversed flow) at {tuple(oc)}")
+
+
+# ----------------------------------------------------------------------------------------
+# Compiled kernels (numba, see _jit.py): the residuals and the Newton-Broyden solver.
+# ----------------------------------------------------------------------------------------
+#: Number of values before the station values in the array of evaluate_kernel.
+N_RESIDUALS = 15
+#: Station values of GasGenerator.evaluate(full=True), in the order of evaluate_kernel.
+STATION_NAMES = ("Nc1", "R1", "Nc2", "R2", "bpr", "pr_hpt", "pr_lpt", "T4", "Tt2", "Pt2",
+                 "p_amb", "W2", "fan_pr", "fan_eff", "Tt13", "Pt13", "W25", "W13", "W25_map",
+                 "hpc_pr", "hpc_eff", "Tt3", "Pt3", "W3", "W_bleed", "W_ngv", "W_rot", "W_lpt",
+                 "Wf", "far4", "Pt4", "W41", "Tt41", "far41", "Tt44", "Pt44", "W45", "Tt45",
+                 "far45", "Tt5", "Pt5", "W5", "far5", "Pt16", "M16", "Ps16", "M5", "M6", "Ps5",
+                 "W6", "Tt6", "Pt6", "far6", "Pt7_dry", "W8_dry", "A8_dry", "P_fan", "P_hpc",
+                 "P_hpt", "P_lpt", "P_ext", "surplus_hp", "surplus_lp", "eta_mech",
+                 "overall_pr", "Np_hpt", "hpt_eff", "Np_lpt", "lpt_eff")
+N_STATIONS = len(STATION_NAMES)
+#: Systems solved by newton_kernel: 0..3 steady state in control mode 0..3 (CONTROL_*), and
+SYSTEM_TRANSIENT = 4   # the transient gas path (7 unknowns at given spool speeds and W_f)
+
+
+@kernel
+def evaluate_kernel(x, oc, transient, n1, n2, data, full):
+    """Matching residuals at x (9,) for the operating condition oc (9,) (GasGenerator.evaluate).
+
+    transient: Nc1, Nc2 from the relative physical speeds n1, n2 (else from x); data:
+    GasGenerator.kernel_data.  Returns an array: the N_RESIDUALS values of evaluate, then, when
+    full, the STATION_NAMES values.
+    """
+    (c, fan_nc, fan_r0, fan_dr, fan_tab, hpc_nc, hpc_r0, hpc_dr, hpc_tab, hpt_n, hpt_p, hpt_poly,
+     lpt_n, lpt_p, lpt_poly) = data
+    bpr_d, T4d, c_ngv, c_rot, c_lpt, eta_b, lhv, lam_b = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]
+    eta_m, Tt41d, Tt45d, lam_5, lam_byp, A16, A5 = c[8], c[9], c[10], c[11], c[12], c[13], c[14]
+    mix_loss, ab_dp, A8d, cd, Tt13d = c[15], c[16], c[17], c[18], c[19]
+    nW25, nW41, nPhpc, nW45, nPfan, nW6, Pt3d = c[20], c[21], c[22], c[23], c[24], c[25], c[27]
+    Tt2, Pt2, p_amb, nc1_cmd, a8_rel, t4_max, bleed, p_ext, pt3_min = (
+        oc[0], oc[1], oc[2], oc[3], oc[4], oc[5], oc[6], oc[7], oc[8])
+    nc1, r1, nc2, r2, bprr, prh, prl, t4r, psr = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8]
+    sq_th2 = math.sqrt(Tt2 / T_SLS)
+    if transient:
+        nc1 = n1 / sq_th2
+    # fan
+    wc2, prf, ef = compressor_lookup(fan_nc, fan_r0, fan_dr, fan_tab, nc1, r1)
+    W2 = wc2 * (Pt2 / P_SLS) / sq_th2
+    Tt13, dh_f = compress_s(Tt2, prf, ef)
+    Pt13 = Pt2 * prf
+    bpr = bprr * bpr_d
+    W25 = W2 / (1.0 + bpr)
+    W13 = W2 - W25
+    # HPC
+    sq_th13 = math.sqrt(Tt13 / Tt13d)
+    if transient:
+        nc2 = n2 / sq_th13
+    wc25, prc, ec = compressor_lookup(hpc_nc, hpc_r0, hpc_dr, hpc_tab, nc2, r2)
+    W25m = wc25 * (Pt13 / P_SLS) / math.sqrt(Tt13 / T_SLS)
+    e0 = (W25m - W25) / nW25
+    Tt3, dh_c = compress_s(Tt13, prc, ec)
+    Pt3 = Pt13 * prc
+    W_ngv = c_ngv * W25
+    W_rot = c_rot * W25
+    W_lpt = c_lpt * W25
+    W3 = W25 - W_ngv - W_rot - W_lpt - bleed * W25
+    # combustor
+    T4 = t4r * T4d
+    df = fuel_air_increment_s(Tt3, 0.0, T4, eta_b, lhv)
+    Wf = df * W3
+    Pt4 = duct_s(lam_b, W3, Tt3, Pt3)
+    W41, Tt41, far41 = mix_s(W3 + Wf, T4, df, W_ngv, Tt3, 0.0)
+    # HPT: map at the corrected speed N2 / sqrt(Tt41 / Tt41_d)
+    np_h = (n2 if transient else nc2 * sq_th13) / math.sqrt(Tt41 / Tt41d)
+    wp_h, e_hpt = turbine_lookup(hpt_n, hpt_p, hpt_poly, np_h, prh)
+    e1 = (wp_h * Pt4 / math.sqrt(Tt41) - W41) / nW41
+    Tt44, dh_h = expand_s(Tt41, prh, e_hpt, far41)
+    P_hpc = W25 * dh_c
+    surplus_hp = eta_m * W41 * dh_h - P_hpc - p_ext
+    e2 = surplus_hp / nPhpc
+    Pt44 = Pt4 / prh
+    W45, Tt45, far45 = mix_s(W41, Tt44, far41, W_rot, Tt3, 0.0)
+    # LPT: map at the corrected speed N1 / sqrt(Tt45 / Tt45_d)
+    np_l = (n1 if transient else nc1 * sq_th2) / math.sqrt(Tt45 / Tt45d)
+    wp_l, e_lpt = turbine_lookup(lpt_n, lpt_p, lpt_poly, np_l, prl)
+    e3 = (wp_l * Pt44 / math.sqrt(Tt45) - W45) / nW45
+    Tt5, dh_l = expand_s(Tt45, prl, e_lpt, far45)
+    P_fan = W2 * dh_f
+    surplus_lp = eta_m * W45 * dh_l - P_fan
+    e4 = surplus_lp / nPfan
+    Pt5 = Pt44 / prl
+    W5, Tt5m, far5 = mix_s(W45, Tt5, far45, W_lpt, Tt3, 0.0)
+    Pt5m = duct_s(lam_5, W5, Tt5m, Pt5)
+    # bypass duct and mixer
+    Pt16 = duct_s(lam_byp, W13, Tt13, Pt13)
+    Ps = psr * Pt13
+    W16, M16 = mixer_entry_flow_s(A16, Pt16, Ps, Tt13, 0.0)
+    e5 = (W16 - W13) / nW6
+    W5a, M5 = mixer_entry_flow_s(A5, Pt5m, Ps, Tt5m, far5)
+    e8m = (W5a - W5) / nW6
+    W6, Tt6, far6 = mix_s(W13, Tt13, 0.0, W5, Tt5m, far5, 0.5 * (Tt13 + Tt5m))
+    Pt6, M6 = constant_area_mixer_s(A16, Pt16, Tt13, A5, Pt5m, Tt5m, far5, Ps, W6, Tt6, far6)
+    Pt6 *= 1.0 - mix_loss
+    Pt7 = Pt6 * (1.0 - ab_dp)
+    W8 = throat_flow_s(A8d * a8_rel, Pt7, Tt6, far6, p_amb, cd)
+    e6 = (W8 - W6) / nW6
+    e_t4 = (T4 - t4_max) / T4d
+    e_nc1 = nc1 - nc1_cmd
+    e_r1 = r1 - FAN_R_MAX
+    e_pt3 = (Pt3 - pt3_min) / Pt3d
+    out = np.empty(N_RESIDUALS + N_STATIONS if full else N_RESIDUALS)
+    out[0] = e0
+    out[1] = e1
+    out[2] = e2
+    out[3] = e3
+    out[4] = e4
+    out[5] = e5
+    out[6] = e6
+    out[7] = e_t4
+    out[8] = e_nc1
+    out[9] = Wf
+    out[10] = surplus_hp
+    out[11] = surplus_lp
+    out[12] = e_r1
+    out[13] = e8m
+    out[14] = e_pt3
+    if full:
+        out[15] = nc1
+        out[16] = r1
+        out[17] = nc2
+        out[18] = r2
+        out[19] = bpr
+        out[20] = prh
+        out[21] = prl
+        out[22] = T4
+        out[23] = Tt2
+        out[24] = Pt2
+        out[25] = p_amb
+        out[26] = W2
+        out[27] = prf
+        out[28] = ef
+        out[29] = Tt13
+        out[30] = Pt13
+        out[31] = W25
+        out[32] = W13
+        out[33] = W25m
+        out[34] = prc
+        out[35] = ec
+        out[36] = Tt3
+        out[37] = Pt3
+        out[38] = W3
+        out[39] = bleed * W25
+        out[40] = W_ngv
+        out[41] = W_rot
+        out[42] = W_lpt
+        out[43] = Wf
+        out[44] = df
+        out[45] = Pt4
+        out[46] = W41
+        out[47] = Tt41
+        out[48] = far41
+        out[49] = Tt44
+        out[50] = Pt44
+        out[51] = W45
+        out[52] = Tt45
+        out[53] = far45
+        out[54] = Tt5m
+        out[55] = Pt5m
+        out[56] = W5
+        out[57] = far5
+        out[58] = Pt16
+        out[59] = M16
+        out[60] = Ps
+        out[61] = M5
+        out[62] = M6
+        out[63] = Ps
+        out[64] = W6
+        out[65] = Tt6
+        out[66] = Pt6
+        out[67] = far6
+        out[68] = Pt7
+        out[69] = W8
+        out[70] = A8d * a8_rel
+        out[71] = P_fan
+        out[72] = P_hpc
+        out[73] = W41 * dh_h
+        out[74] = W45 * dh_l
+        out[75] = p_ext
+        out[76] = surplus_hp
+        out[77] = surplus_lp
+        out[78] = eta_m
+        out[79] = Pt3 / Pt2
+        out[80] = np_h
+        out[81] = e_hpt
+        out[82] = np_l
+        out[83] = e_lpt
+    return out
+
+
+@jitable
+def _system(x, system, oc, n1, n2, wf, data):
+    """Residual vector of the system solved by newton_kernel (see SYSTEM_TRANSIENT)."""
+    if system == SYSTEM_TRANSIENT:
+        x9 = np.array([0.0, x[0], 0.0, x[1], x[2], x[3], x[4], x[5], x[6]])
+        r = evaluate_kernel(x9, oc, True, n1, n2, data, False)
+        return np.array([r[0], r[1], r[3], r[5], r[6], (r[I_WF] - wf) / data[0][26], r[I_CORE_MIXER]])
+    r = evaluate_kernel(x, oc, False, 0.0, 0.0, data, False)
+    if system == CONTROL_FAN_SPEED:
+        e7 = r[I_NC1]
+    elif system == CONTROL_T4_LIMIT:
+        e7 = r[I_T4]
+    elif system == CONTROL_FAN_R_LIMIT:
+        e7 = r[I_R1]
+    else:
+        e7 = r[I_PT3]
+    return np.array([r[0], r[1], r[2], r[3], r[4], r[5], r[6], e7, r[I_CORE_MIXER]])
+
+
+@jitable
+def _finite(f):
+    for v in f:
+        if not math.isfinite(v):
+            return False
+    return True
+
+
+@jitable
+def _fd_jacobian_system(x, f0, system, oc, n1, n2, wf, data, rel_step):
+    """Forward-difference Jacobian of _system at x (f0 its value), as fd_jacobian."""
+    n = x.size
+    J = np.empty((f0.size, n))
+    for i in range(n):
+        h = rel_step * max(1.0, abs(x[i]))
+        xp = x.copy()
+        xp[i] += h
+        fp = _system(xp, system, oc, n1, n2, wf, data)
+        for k in range(f0.size):
+            J[k, i] = (fp[k] - f0[k]) / h
+    return J
+
+
+@kernel
+def fd_jacobian_kernel(x, system, oc, n1, n2, wf, data):
+    """Forward-difference Jacobian (relative step 1e-6) of the system at x (see newton_kernel)."""
+    return _fd_jacobian_system(x, _system(x, system, oc, n1, n2, wf, data), system, oc, n1, n2,
+                               wf, data, 1e-6)
+
+
+@jitable
+def _solve_linear(A, b):
+    """Solution of A x = b by Gaussian elimination with partial pivoting, and False when a
+    pivot is exactly zero (a singular matrix, where numpy.linalg.solve raises)."""
+    n = b.size
+    M = A.copy()
+    y = b.copy()
+    for k in range(n):
+        p = k
+        big = abs(M[k, k])
+        for i in range(k + 1, n):
+            if abs(M[i, k]) > big:
+                big = abs(M[i, k])
+                p = i
+        if M[p, k] == 0.0:
+            return y, False
+        if p != k:
+            for j in range(n):
+                M[k, j], M[p, j] = M[p, j], M[k, j]
+            y[k], y[p] = y[p], y[k]
+        for i in range(k + 1, n):
+            m = M[i, k] / M[k, k]
+            if m != 0.0:
+                for j in range(k + 1, n):
+                    M[i, j] -= m * M[k, j]
+                y[i] -= m * y[k]
+    for k in range(n - 1, -1, -1):
+        acc = y[k]
+        for j in range(k + 1, n):
+            acc -= M[k, j] * y[j]
+        y[k] = acc / M[k, k]
+    return y, True
+
+
+@kernel
+def newton_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data, tol, max_iter, max_step, lower,
+                  upper):
+    """:func:`newton` on the engine's system (compiled; same steps, tests and limits).
+
+    system: 0..3 steady state in that control mode (x: 9 unknowns of GasGenerator.evaluate),
+    SYSTEM_TRANSIENT: the transient gas path (x: 7 unknowns, spool speeds n1, n2 and fuel
+    flow wf given); J0: the starting Jacobian when has_J.  A residual with a non-finite value
+    is a failed evaluation.  Returns (x, J, has_J, converged, max-norm residual, n_evaluations).
+    """
+    x = x0.copy()
+    n = x.size
+    n_eval = 1
+    f = _system(x, system, oc, n1, n2, wf, data)
+    if not _finite(f):
+        return x, J0, has_J, False, math.inf, n_eval
+    norm = np.max(np.abs(f))
+    if norm < tol:
+        return x, J0, has_J, True, norm, n_eval
+    ssq = np.dot(f, f)
+    J = J0.copy()
+    fresh = False
+    if not has_J:
+        J = _fd_jacobian_system(x, f, system, oc, n1, n2, wf, data, 1e-6)
+        n_eval += n
+        fresh = True
+    for _ in range(max_iter):
+        dx, regular = _solve_linear(J, f)
+        if not regular:
+            if fresh:
+                return x, J, True, False, norm, n_eval
+            J = _fd_jacobian_system(x, f, system, oc, n1, n2, wf, data, 1e-6)
+            n_eval += n
+            fresh = True
+            continue
+        dx = -dx
+        scale = np.max(np.abs(dx) / max_step)
+        if scale > 1.0:
+            dx /= scale
+        alpha = 1.0
+        accepted = False
+        xn = x
+        fn = f
+        ssq_n = ssq
+        for _ls in range(8):
+            xn = np.minimum(np.maximum(x + alpha * dx, lower), upper)
+            fn = _system(xn, system, oc, n1, n2, wf, data)
+            n_eval += 1
+            if _finite(fn):
+                ssq_n = np.dot(fn, fn)
+                if ssq_n < (1.0 - 1e-4 * alpha) * ssq:
+                    accepted = True
+                    break
+            alpha *= 0.5
+        if not accepted:
+            if fresh:
+                return x, J, True, False, norm, n_eval
+            J = _fd_jacobian_system(x, f, system, oc, n1, n2, wf, data, 1e-6)
+            n_eval += n
+            fresh = True
+            continue
+        s = xn - x
+        y = fn - f
+        ss = np.dot(s, s)
+        if ss > 0.0:
+            Js = J @ s
+            for i in range(n):
+                d = y[i] - Js[i]
+                for k in range(n):
+                    J[i, k] += d * s[k] / ss
+        fresh = False
+        x, f, ssq = xn, fn, ssq_n
+        norm = np.max(np.abs(f))
+        if norm < tol:
+            return x, J, True, True, norm, n_eval
+    return x, J, True, False, norm, n_eval
+
+
+def solve_system(gg, system, x0, J0, oc, n1=0.0, n2=0.0, wf=0.0, max_step=None, lower=None,
+                 upper=None):
+    """Run newton_kernel on gg's system from x0 (and J0, None for none); returns (x, J or None,
+    converged, max-norm residual, n_evaluations), as :func:`newton`."""
+    has_J = J0 is not None
+    n = len(x0)
+    x, J, has_J, ok, res, n_eval = newton_kernel(
+        system, np.array(x0, dtype=float), J0 if has_J else np.zeros((n, n)), has_J,
+        np.array(oc, dtype=float), float(n1), float(n2), float(wf), gg.kernel_data, TOLERANCE, 40,
+        max_step, lower, upper)
+    return x, (J if has_J else None), bool(ok), float(res), int(n_eval)
 
 
 # ----------------------------------------------------------------------------------------
@@ -416,9 +707,8 @@ class SteadySolver:
         self.control = CONTROL_FAN_SPEED
 
     def _solve_mode(self, oc, control, x0, J0):
-        gg = self.gg
-        fun = lambda x: gg.steady_residual(x, oc, control)  # noqa: E731
-        return newton(fun, x0, J0, max_step=_MAX_STEP, lower=_LOWER, upper=_UPPER)
+        return solve_system(self.gg, control, x0, J0, oc, max_step=_MAX_STEP, lower=_LOWER,
+                            upper=_UPPER)
 
     def _solve_active_set(self, oc, x0, J0, control):
         """Solve with the control mode switched until consistent (max 6 switches).
@@ -462,8 +752,8 @@ class SteadySolver:
         if ok:
             self.gg.check_stations(x, st, oc)
             if n > 10:
-                fun = lambda xx: self.gg.steady_residual(xx, oc, control)  # noqa: E731
-                J = fd_jacobian(fun, x, np.asarray(fun(x)))
+                J = fd_jacobian_kernel(x, control, np.array(oc, dtype=float), 0.0, 0.0, 0.0,
+                                       self.gg.kernel_data)
             self.x, self.J, self.control = x, J, control
         self.last_evaluations = n
         self.last_stations = st

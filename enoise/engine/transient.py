@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .off_design import I_CORE_MIXER, I_SURPLUS_HP, I_SURPLUS_LP, I_WF, GasGenerator, newton
+from .off_design import I_SURPLUS_HP, I_SURPLUS_LP, SYSTEM_TRANSIENT, GasGenerator, solve_system
 
 _MAX_STEP6 = np.array([0.4, 0.4, 0.3, 0.6, 0.6, 0.15, 0.1])
 _LOWER6 = np.array([0.3, 0.3, 0.05, 1.05, 1.02, 0.25, 0.2])
@@ -75,17 +75,9 @@ class SpoolDynamics:
         Returns (x8, converged, residual, surplus_hp [W], surplus_lp [W], stations dict).
         """
         gg = self.gg
-        nwf = gg.design.norms[6]
         npair = (n1, n2)
-
-        def fun(x6):
-            x6 = x6.tolist()
-            x8 = (0.0, x6[0], 0.0, x6[1], x6[2], x6[3], x6[4], x6[5], x6[6])
-            r = gg.evaluate(x8, oc, npair)
-            return [r[0], r[1], r[3], r[5], r[6], (r[I_WF] - wf) / nwf, r[I_CORE_MIXER]]
-
-        x6, J6, ok, res, _ = newton(fun, self.x6, self.J6, max_step=_MAX_STEP6,
-                                    lower=_LOWER6, upper=_UPPER6)
+        x6, J6, ok, res, _ = solve_system(gg, SYSTEM_TRANSIENT, self.x6, self.J6, oc, n1, n2, wf,
+                                          max_step=_MAX_STEP6, lower=_LOWER6, upper=_UPPER6)
         x8 = (0.0, x6[0], 0.0, x6[1], x6[2], x6[3], x6[4], x6[5], x6[6])
         r, st = gg.evaluate(x8, oc, npair, full=True)
         if ok:

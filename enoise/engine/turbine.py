@@ -14,9 +14,11 @@ from __future__ import annotations
 
 import math
 
+from ._jit import jitable
 from .gas_properties import R_s, T_from_h_s, T_from_phi_s, h_s, phi_s
 
 
+@jitable
 def expand_s(Tt_in, PR, eff, far, T_guess=None):
     """Expansion from Tt_in [K] over total pressure ratio PR = Pt_in/Pt_out > 1 (scalar).
 
@@ -32,6 +34,7 @@ def expand_s(Tt_in, PR, eff, far, T_guess=None):
     return Tt_out, dh
 
 
+@jitable
 def pressure_ratio_for_work_s(Tt_in, dh, eff, far, T_guess=None):
     """Pressure ratio that extracts specific work dh [J/kg] at efficiency eff (design mode)."""
     h_in = h_s(Tt_in, far)
