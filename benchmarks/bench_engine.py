@@ -2,7 +2,7 @@
 points per second over the envelope grid, the share of converged grid points, and the cost of
 one transient step.
 
-Grid (issue 4 item 4): throttle 0..1 step 0.01 x Mach 0..0.95 step 0.05 x altitude 0..12 km
+Grid: throttle 0..1 step 0.01 x Mach 0..0.95 step 0.05 x altitude 0..12 km
 step 1 km (26,260 points), swept as a serpentine (throttle up/down, then Mach, then altitude)
 so that every solve is warm-started from its neighbour, as in a simulation.  Each grid point
 is a full F100Engine.steady call: the installed and the uninstalled engine (two matches),
@@ -10,7 +10,12 @@ afterburner, nozzle and jet.  "Warm-started solve" is one SteadySolver.solve of 
 engine (the Newton-Broyden match, including the control-mode check).
 
 Transient step: F100Engine.advance over 0.025 s (the F16Flight's 40 Hz rate) along a
-take-off-like input ramp (throttle 0.74, Mach 0.2 -> 0.5, 0 -> 1,000 m), median of 400 steps.
+take-off-like input ramp (throttle 0.74, Mach 0.2 -> 0.5, 0 -> 1,000 m), median and 95th
+percentile of 400 steps.
+
+First use: the compiled kernels (enoise/engine/_jit.py) are loaded from the on-disk cache or,
+when the sources changed, compiled; the first F100Engine and steady call is timed separately
+before the grid ("first operating point").
 
     python benchmarks/bench_engine.py            # full grid (about a minute or two)
     python benchmarks/bench_engine.py --coarse   # throttle step 0.05, 1 km -> 3 km
@@ -40,6 +45,9 @@ def grid(coarse: bool):
 
 def run(coarse: bool = False):
     thr, machs, alts = grid(coarse)
+    t0 = time.perf_counter()
+    F100Engine().steady(0.77, 0.0, 0.0, 101325.0, 288.15)
+    first = time.perf_counter() - t0
     eng = F100Engine()
     solver = eng.installed.solver
     warm, evals, fails = [], [], []
@@ -72,9 +80,10 @@ def run(coarse: bool = False):
         e2.installed.solver.solve(oc)
         cold.append(e2.installed.solver.last_solve_time)
     warm = np.array(warm)
+    print(f"first operating point (engine set-up, kernels loaded or compiled): {first:.2f} s")
     print(f"grid: {thr.size} throttles x {machs.size} Mach x {alts.size} altitudes = {n} points")
     print(f"converged: {n - len(fails)}/{n} = {100.0 * (n - len(fails)) / n:.2f} %")
-    print(f"warm-started solve (installed engine match): median {1e3 * np.median(warm):.3f} ms, "
+    print(f"warm-started solve (installed engine match): median {1e3 * np.median(warm):.4f} ms, "
           f"mean {1e3 * warm.mean():.3f} ms, 95th percentile {1e3 * np.percentile(warm, 95):.3f} ms, "
           f"median residual evaluations {np.median(evals):.0f}")
     print(f"cold-start solve (from the design point): median {1e3 * np.median(cold):.2f} ms, "
@@ -83,15 +92,17 @@ def run(coarse: bool = False):
           f"({1e3 * wall / n:.2f} ms per point, {wall:.1f} s total)")
     for f in fails[:20]:
         print("  not converged:", f)
-    step = transient_step_time()
+    steps = transient_step_times()
+    step = float(np.median(steps))
     print(f"transient step (advance, 0.025 s, installed engine dynamics + uninstalled steady "
-          f"reference): median {1e3 * step:.2f} ms")
+          f"reference): median {1e3 * step:.3f} ms, 95th percentile "
+          f"{1e3 * np.percentile(steps, 95):.3f} ms")
     return dict(n=n, failed=len(fails), warm_median=float(np.median(warm)), points_per_s=n / wall,
-                transient_step=step)
+                transient_step=step, first=first)
 
 
-def transient_step_time(n_steps: int = 400) -> float:
-    """Median wall time [s] of F100Engine.advance(0.025 s) along a take-off-like input ramp."""
+def transient_step_times(n_steps: int = 400) -> np.ndarray:
+    """Wall times [s] of F100Engine.advance(0.025 s) along a take-off-like input ramp."""
     eng = F100Engine()
     T, p, _, _ = state(0.0)
     eng.start_transient(0.74, 0.2, 0.0, float(p), float(T))
@@ -102,7 +113,7 @@ def transient_step_time(n_steps: int = 400) -> float:
         t0 = time.perf_counter()
         eng.advance(0.025, 0.74, 0.2 + 0.3 * k / n_steps, h, float(p), float(T))
         times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    return np.array(times)
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numba
 from numba.core import caching as _caching
-from numba.extending import register_jitable
+from numba.extending import overload, register_jitable
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -110,6 +110,9 @@ def kernel(func):
     if _CACHE_DIR is not None:
         dispatcher._cache = _FunctionCache(func)
     return dispatcher
+
+
+__all__ = ["kernel", "jitable", "overload"]
 
 
 def jitable(func):

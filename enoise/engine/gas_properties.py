@@ -39,7 +39,7 @@ import math
 import numpy as np
 
 from ..errors import ModelRangeError
-from ._jit import jitable
+from ._jit import jitable, overload
 
 #: Walsh & Fletcher F3.23 coefficients for dry air, A0..A8 (cp), A9 (h), A10 (phi).
 A_AIR = (0.992313, 0.236688, -1.852148, 6.083152, -8.893933, 7.097112,
@@ -157,6 +157,21 @@ def _build_tables():
 
 
 _TAB = _build_tables()
+_TAB_ROWS = tuple(tuple(row) for row in _TAB.tolist())
+
+
+def _row(i):
+    """Coefficients of table cell i: a tuple for Python callers (fast indexing), an array row
+    in compiled code (the overload below)."""
+    return _TAB_ROWS[i]
+
+
+@overload(_row)
+def _row_compiled(i):
+    def impl(i):
+        return _TAB[i]
+    return impl
+
 _IMAX = _NT - 2
 
 
@@ -170,7 +185,7 @@ def _hcp_tab(T, x):
     elif i > _IMAX:
         i = _IMAX
     t = u - i
-    r = _TAB[i]
+    r = _row(i)
     h = (r[0] + t * (r[1] + t * (r[2] + t * r[3]))) + x * (r[4] + t * (r[5] + t * (r[6] + t * r[7])))
     c = (r[1] + t * (2.0 * r[2] + 3.0 * t * r[3])) + x * (r[5] + t * (2.0 * r[6] + 3.0 * t * r[7]))
     return h, c
@@ -186,7 +201,7 @@ def _phicp_tab(T, x):
     elif i > _IMAX:
         i = _IMAX
     t = u - i
-    r = _TAB[i]
+    r = _row(i)
     p = (r[8] + t * (r[9] + t * (r[10] + t * r[11]))) + x * (r[12] + t * (r[13] + t * (r[14] + t * r[15])))
     c = T * ((r[9] + t * (2.0 * r[10] + 3.0 * t * r[11])) + x * (r[13] + t * (2.0 * r[14] + 3.0 * t * r[15])))
     return p, c
@@ -373,5 +388,5 @@ def h_parts_s(T):
     elif i > _IMAX:
         i = _IMAX
     t = u - i
-    r = _TAB[i]
+    r = _row(i)
     return r[0] + t * (r[1] + t * (r[2] + t * r[3])), r[4] + t * (r[5] + t * (r[6] + t * r[7]))

@@ -416,7 +416,9 @@ def turbine_lookup(nn, p, poly, Np, PR):
     elif PR >= p[m - 1]:
         q, s = m, PR - p[m - 1]
     else:
-        q = int(np.searchsorted(p, PR, side="right"))
+        q = 1
+        while PR >= p[q]:   # the cell p[q-1] <= PR < p[q] (bisect_right)
+            q += 1
         s = (PR - p[q - 1]) / (p[q] - p[q - 1])
     n = nn.shape[0]
     if Np <= nn[0] or Np >= nn[n - 1]:   # linear continuation in speed (one-sided edge slope)

@@ -59,6 +59,11 @@ class ThrottleSchedule:
                                            #   the S&L idle thrust at 40,000 ft static (1,500 lbf)
 
     def check(self, throttle):
+        """throttle as float or array; ModelRangeError outside 0..1 (NaN included)."""
+        if type(throttle) is float:   # scalar fast path (the engine's per-step calls)
+            if not 0.0 <= throttle <= 1.0:
+                raise ModelRangeError(f"throttle {throttle} outside 0..1")
+            return throttle
         t = np.asarray(throttle, dtype=float)
         if not np.all(np.isfinite(t)) or np.any(t < 0.0) or np.any(t > 1.0):
             raise ModelRangeError(f"throttle {throttle} outside 0..1")
@@ -67,6 +72,8 @@ class ThrottleSchedule:
     def dry_fraction(self, throttle):
         """u = min(throttle, 0.77)/0.77 [-]."""
         t = self.check(throttle)
+        if type(t) is float:
+            return min(t, THROTTLE_MILITARY) / THROTTLE_MILITARY
         return np.minimum(t, THROTTLE_MILITARY) / THROTTLE_MILITARY
 
     def military_fan_speed(self, Tt2):
@@ -91,4 +98,7 @@ class ThrottleSchedule:
     def afterburner_fraction(self, throttle):
         """Lit fraction of the afterburner, (throttle - 0.77)/0.23 clipped to 0..1 [-]."""
         t = self.check(throttle)
-        return np.clip((t - THROTTLE_MILITARY) / (1.0 - THROTTLE_MILITARY), 0.0, 1.0)
+        f = (t - THROTTLE_MILITARY) / (1.0 - THROTTLE_MILITARY)
+        if type(t) is float:
+            return min(max(f, 0.0), 1.0)
+        return np.clip(f, 0.0, 1.0)
