@@ -185,11 +185,12 @@ class GasGenerator:
         """
         xa = np.array(x, dtype=float)
         oa = np.array(oc, dtype=float)
+        r = np.empty(N_RESIDUALS + N_STATIONS if full else N_RESIDUALS)
         if n_physical is None:
-            r = evaluate_kernel(xa, oa, False, 0.0, 0.0, self.kernel_data, full)
+            evaluate_kernel(xa, oa, False, 0.0, 0.0, self.kernel_data, r)
         else:
-            r = evaluate_kernel(xa, oa, True, float(n_physical[0]), float(n_physical[1]),
-                                self.kernel_data, full)
+            evaluate_kernel(xa, oa, True, float(n_physical[0]), float(n_physical[1]),
+                            self.kernel_data, r)
         r = r.tolist()
         out = tuple(r[:N_RESIDUALS])
         if not full:
@@ -244,12 +245,12 @@ SYSTEM_TRANSIENT = 4   # the transient gas path (7 unknowns at given spool speed
 
 
 @kernel
-def evaluate_kernel(x, oc, transient, n1, n2, data, full):
+def evaluate_kernel(x, oc, transient, n1, n2, data, out):
     """Matching residuals at x (9,) for the operating condition oc (9,) (GasGenerator.evaluate).
 
     transient: Nc1, Nc2 from the relative physical speeds n1, n2 (else from x); data:
-    GasGenerator.kernel_data.  Returns an array: the N_RESIDUALS values of evaluate, then, when
-    full, the STATION_NAMES values.
+    GasGenerator.kernel_data.  Writes into out the N_RESIDUALS values of evaluate and, when
+    out is longer (N_RESIDUALS + N_STATIONS), the STATION_NAMES values.
     """
     (c, fan_nc, fan_r0, fan_dr, fan_tab, hpc_nc, hpc_r0, hpc_dr, hpc_tab, hpt_n, hpt_p, hpt_poly,
      lpt_n, lpt_p, lpt_poly) = data
@@ -328,7 +329,7 @@ def evaluate_kernel(x, oc, transient, n1, n2, data, full):
     e_nc1 = nc1 - nc1_cmd
     e_r1 = r1 - FAN_R_MAX
     e_pt3 = (Pt3 - pt3_min) / Pt3d
-    out = np.empty(N_RESIDUALS + N_STATIONS if full else N_RESIDUALS)
+    full = out.size > N_RESIDUALS
     out[0] = e0
     out[1] = e1
     out[2] = e2
@@ -414,17 +415,20 @@ def evaluate_kernel(x, oc, transient, n1, n2, data, full):
         out[81] = e_hpt
         out[82] = np_l
         out[83] = e_lpt
-    return out
 
 
 @jitable
 def _system(x, system, oc, n1, n2, wf, data):
     """Residual vector of the system solved by newton_kernel (see SYSTEM_TRANSIENT)."""
-    if system == SYSTEM_TRANSIENT:
+    r = np.empty(N_RESIDUALS)
+    transient = system == SYSTEM_TRANSIENT   # a run-time value: one compiled evaluate_kernel
+    if transient:
         x9 = np.array([0.0, x[0], 0.0, x[1], x[2], x[3], x[4], x[5], x[6]])
-        r = evaluate_kernel(x9, oc, True, n1, n2, data, False)
+    else:
+        x9 = x
+    evaluate_kernel(x9, oc, transient, n1, n2, data, r)
+    if transient:
         return np.array([r[0], r[1], r[3], r[5], r[6], (r[I_WF] - wf) / data[0][26], r[I_CORE_MIXER]])
-    r = evaluate_kernel(x, oc, False, 0.0, 0.0, data, False)
     if system == CONTROL_FAN_SPEED:
         e7 = r[I_NC1]
     elif system == CONTROL_T4_LIMIT:
@@ -457,13 +461,6 @@ def _fd_jacobian_system(x, f0, system, oc, n1, n2, wf, data, rel_step):
         for k in range(f0.size):
             J[k, i] = (fp[k] - f0[k]) / h
     return J
-
-
-@kernel
-def fd_jacobian_kernel(x, system, oc, n1, n2, wf, data):
-    """Forward-difference Jacobian (relative step 1e-6) of the system at x (see newton_kernel)."""
-    return _fd_jacobian_system(x, _system(x, system, oc, n1, n2, wf, data), system, oc, n1, n2,
-                               wf, data, 1e-6)
 
 
 @jitable
@@ -509,11 +506,16 @@ def newton_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data, tol, max_iter, ma
     SYSTEM_TRANSIENT: the transient gas path (x: 7 unknowns, spool speeds n1, n2 and fuel
     flow wf given); J0: the starting Jacobian when has_J.  A residual with a non-finite value
     is a failed evaluation.  Returns (x, J, has_J, converged, max-norm residual, n_evaluations).
+    With max_iter < 0, returns instead the forward-difference Jacobian at x0 (relative step
+    1e-6, as fd_jacobian) as J, with the residual there.
     """
     x = x0.copy()
     n = x.size
     n_eval = 1
     f = _system(x, system, oc, n1, n2, wf, data)
+    if max_iter < 0:
+        J = _fd_jacobian_system(x, f, system, oc, n1, n2, wf, data, 1e-6)
+        return x, J, True, False, np.max(np.abs(f)), n_eval + n
     if not _finite(f):
         return x, J0, has_J, False, math.inf, n_eval
     norm = np.max(np.abs(f))
@@ -752,8 +754,9 @@ class SteadySolver:
         if ok:
             self.gg.check_stations(x, st, oc)
             if n > 10:
-                J = fd_jacobian_kernel(x, control, np.array(oc, dtype=float), 0.0, 0.0, 0.0,
-                                       self.gg.kernel_data)
+                J = newton_kernel(control, x, np.zeros((x.size, x.size)), False,
+                                  np.array(oc, dtype=float), 0.0, 0.0, 0.0, self.gg.kernel_data,
+                                  TOLERANCE, -1, _MAX_STEP, _LOWER, _UPPER)[1]
             self.x, self.J, self.control = x, J, control
         self.last_evaluations = n
         self.last_stations = st

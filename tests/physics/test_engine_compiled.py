@@ -54,9 +54,11 @@ def test_compiled_residuals_equal_interpreted_source(engine):
         for dx in (0.0, 0.01, -0.02):
             xp = x * (1.0 + dx)
             for transient, n1, n2 in ((False, 0.0, 0.0), (True, 0.95, 0.97)):
-                a = od.evaluate_kernel(xp, oa, transient, n1, n2, data, True)
-                b = np.array(od.evaluate_kernel.py_func(xp, oa, transient, n1, n2, data, True))
-                assert a.shape == b.shape == (od.N_RESIDUALS + od.N_STATIONS,)
+                a = np.full(od.N_RESIDUALS + od.N_STATIONS, np.nan)
+                b = a.copy()
+                od.evaluate_kernel(xp, oa, transient, n1, n2, data, a)
+                od.evaluate_kernel.py_func(xp, oa, transient, n1, n2, data, b)
+                assert np.all(np.isfinite(b))
                 rel = np.abs(a - b) / np.maximum(np.abs(b), 1e-300)
                 worst = max(worst, float(rel.max()))
     print(f"\nworst relative difference compiled / interpreted: {worst:.2e}")
