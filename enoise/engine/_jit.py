@@ -6,6 +6,8 @@ Two decorators:
   interpolation).  They stay ordinary Python functions for Python callers and are compiled
   into the kernels that call them (``numba.extending.register_jitable``): one source for
   both.
+- :func:`overload`: a compiled implementation of a small helper whose Python version uses
+  other data types (e.g. a table row: a tuple in Python, an array row when compiled).
 - :func:`kernel`: the compiled entry points (the matching residuals and the Newton solver of
   off_design.py), ``numba.njit`` with ``error_model="numpy"`` (a division by zero or a
   domain error gives inf/NaN, which the solver treats as a failed iterate, as it treats the

@@ -126,9 +126,9 @@ _H_FUEL_REF = _h_fuel_tz(_TZ_REF)
 # interpolated by cubic Hermite polynomials that use the exact derivatives (cp for h, cp/T for
 # phi).  The interpolation error is below 1e-10 of the value (checked in the tests), and the
 # kernels are 2-3 times faster than evaluating the degree-9 polynomials.  The kernels are
-# plain Python for Python callers and compiled into the matching kernels (_jit.jitable); the
-# table is a (1 K cells, 16 coefficients) array: h_air, h_fuel, phi_air, phi_fuel, each
-# (f0, f0', c2, c3) of the cell polynomial in its local variable t = T - T_cell.
+# plain Python for Python callers and compiled into the matching kernels (_jit.jitable).  The
+# table has one row per 1 K cell with 16 coefficients: h_air, h_fuel, phi_air, phi_fuel, each
+# (f0, f0', c2, c3) of the cell polynomial in the cell's local variable t = T - T_cell [K].
 _NT = int(T_MAX - T_MIN) + 1
 
 
@@ -158,6 +158,7 @@ def _build_tables():
 
 _TAB = _build_tables()
 _TAB_ROWS = tuple(tuple(row) for row in _TAB.tolist())
+_IMAX = _NT - 2
 
 
 def _row(i):
@@ -171,8 +172,6 @@ def _row_compiled(i):
     def impl(i):
         return _TAB[i]
     return impl
-
-_IMAX = _NT - 2
 
 
 @jitable

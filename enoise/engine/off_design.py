@@ -33,7 +33,10 @@ Solver: Newton with a Jacobian that is kept from the previous solution (warm sta
 improved by Broyden's rank-one update; finite-difference Jacobian only on a cold start or
 when the line search fails; step limits and backtracking; continuation from the design
 point in the operating condition when the direct solve fails.  No scipy.optimize, no
-objects in the inner loop: the residual is straight-line scalar code.
+objects in the inner loop: the residual is straight-line scalar code, compiled with the
+Newton-Broyden iteration into the kernels evaluate_kernel and newton_kernel (numba, _jit.py;
+newton_kernel is the compiled transcription of :func:`newton`, with Gaussian elimination
+with partial pivoting for the 7x7 or 9x9 Newton step).
 """
 
 from __future__ import annotations
