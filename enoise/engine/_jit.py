@@ -17,7 +17,8 @@ Compiled code is cached on disk so that a process compiles each kernel once per 
 version.  Numba's own cache locators key the cache by each file's modification time and
 path, which (a) changes with every extraction of an FMU into a fresh folder and (b) misses
 edits of the files a kernel calls into; the locator here keys it by a SHA-256 of every
-source file of this package (any edit invalidates all kernels) and stores it under the
+source file of this package, the constants module and the engine's data files (any edit
+invalidates all kernels) and stores it under the
 user's cache folder, ``$ENOISE_NUMBA_CACHE_DIR`` if set, else
 ``$XDG_CACHE_HOME/enoise/numba/<hash>`` (``~/.cache`` when unset).  Where no such folder
 is writable (a read-only home), the kernels are compiled in memory on first use (a few
@@ -40,12 +41,16 @@ _PACKAGE_DIR = Path(__file__).resolve().parent
 
 
 def _source_hash() -> str:
-    """SHA-256 (hex, 20 characters) of every .py file of this package, Numba's and
-    Python's version."""
+    """SHA-256 (hex, 20 characters) of every .py file of this package, of the constants
+    module and of the engine's data files (compiled code keeps module-level constants and
+    arrays as literals), Numba's and Python's version."""
     h = hashlib.sha256()
     h.update(f"numba {numba.__version__} python {sys.version}".encode())
-    for path in sorted(_PACKAGE_DIR.glob("*.py")):
-        h.update(path.name.encode())
+    enoise_dir = _PACKAGE_DIR.parent
+    paths = (sorted(_PACKAGE_DIR.glob("*.py")) + [enoise_dir / "constants.py"]
+             + sorted(p for p in (enoise_dir / "data" / "f100").rglob("*") if p.is_file()))
+    for path in paths:
+        h.update(str(path.relative_to(enoise_dir)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:20]
 
