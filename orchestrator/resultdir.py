@@ -9,6 +9,9 @@ while a run writes it, and a fallback folder when writing fails after the run.
 - :class:`ResultDirLock` holds an exclusive ``flock`` on ``.enoise.lock`` in the folder while a
   run writes it; a second run into the same folder is refused (:class:`ResultDirBusy`) instead
   of mixing its files with the first run's. The lock file is removed when the lock is released.
+- :func:`safe_result_path` places an FMU's output file (a String parameter whose name ends
+  with one of :data:`OUTPUT_PATH_SUFFIXES`) inside the result folder and refuses one that
+  would leave it.
 - :func:`fallback_result_dir` is where results go when the result folder cannot be written
   after the run (disk full, folder removed or made read-only): a new folder under
   ``$ENOISE_FALLBACK_DIR``, else ``$XDG_CACHE_HOME/enoise/unsaved-results`` (``~/.cache``
@@ -26,10 +29,34 @@ from pathlib import Path
 
 from enoise.errors import ScenarioError
 
-__all__ = ["LOCK_NAME", "ResultDirBusy", "ResultDirLock", "prepare_result_dir", "fallback_result_dir"]
+__all__ = ["LOCK_NAME", "OUTPUT_PATH_SUFFIXES", "ResultDirBusy", "ResultDirLock", "prepare_result_dir",
+           "fallback_result_dir", "safe_result_path"]
 
 #: Name of the lock file a running case keeps in its result folder.
 LOCK_NAME = ".enoise.lock"
+
+#: String parameters with these name endings are output files placed in the result folder.
+OUTPUT_PATH_SUFFIXES = ("result_path", "output_path")
+
+
+def safe_result_path(result_dir: Path, relative: str | os.PathLike) -> Path:
+    """``result_dir / relative``, resolved; raise ScenarioError if it would leave ``result_dir``.
+
+    Absolute paths are accepted only if they lie inside ``result_dir``; ``..`` components and
+    symbolic links are resolved before the check.
+    """
+    base = Path(result_dir).resolve()
+    rel = Path(relative)
+    if str(relative).strip() == "":
+        raise ScenarioError(f"output path {relative!r} is empty")
+    candidate = (rel if rel.is_absolute() else base / rel).resolve()
+    if candidate != base and base not in candidate.parents:
+        raise ScenarioError(
+            f"output path {str(relative)!r} resolves to {candidate}, outside the result folder {base}"
+        )
+    if candidate == base:
+        raise ScenarioError(f"output path {str(relative)!r} is the result folder itself, not a file in it")
+    return candidate
 
 
 def _reason(exc: OSError) -> str:

@@ -246,9 +246,10 @@ def test_invalid_system_reports_every_problem(demo_fmus, tmp_path):
     with pytest.raises(ScenarioError) as info:
         simulate(bad, result_dir=tmp_path / "run", progress=False)
     text = "\n".join(info.value.problems)
-    for needle in ("'masss'", "stiffness (Real): expected a number", "has no variable 'nope'",
-                   "outside the result folder", "must be a Boolean output", "not a whole number of steps",
-                   "units differ (m/s -> m)", "input actuator.x is fed by two connections"):
+    for needle in ("'masss'", "plant.stiffness = 'stiff': 'plant.stiffness' is a Real, expected integer or number",
+                   "'plant' has no output 'nope'", "outside the result folder",
+                   "settings.stop_when = 'plant.x': must name a Boolean output", "not a whole number of steps",
+                   "incompatible units m/s -> m", "input actuator.x is fed by two connections"):
         assert needle in text, (needle, text)
     assert not (tmp_path / "run").exists()
 
