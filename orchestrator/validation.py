@@ -259,7 +259,7 @@ def _value_problems(origin: Origin, inst: str, model: ModelInfo, var: Variable, 
         out.append(f"{head}: outside the allowed range {lo_t}..{hi_t}{_unit_text(unit)}")
     choices = _RANGES.choices_of(model.model_name).get(var.name)
     if choices and isinstance(value, str) and value not in choices:
-        out.append(f"{head}: allowed: {', '.join(choices)}{suggest(value, choices)}")
+        out.append(f"{head}{suggest(value, choices)}; allowed: {', '.join(choices)}")
     names_allowed = PARAMETER_LISTS.get(model.model_name, {}).get(var.name)
     if names_allowed and isinstance(value, str):
         names = [v for v in value.replace(",", " ").split() if v]
@@ -281,9 +281,9 @@ def suffix_unit_problem(key: str, suffix: str, var: Variable) -> str | None:
     expected, quantity = SUFFIX_QUANTITIES[suffix]
     if (var.unit or "") == expected:
         return None
-    return (f"'{key}': the suffix '{suffix}' converts to {expected} ({quantity.lower()}), but "
-            f"'{var.name}' is in {var.unit or 'no unit'}; give '{var.name}' in "
-            f"{var.unit or 'its own unit'} without a suffix")
+    return (f"'{key}': the suffix '{suffix}' converts to {expected}, but '{var.name}' is in "
+            f"{var.unit or 'no unit'}, not {_article(quantity.lower())} {quantity.lower()}; give "
+            f"'{var.name}' in {var.unit or 'its own unit'} without a suffix")
 
 
 def resolve_parameter(model: ModelInfo, key: str, value) -> tuple[Variable | None, object, str | None]:

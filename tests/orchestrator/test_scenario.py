@@ -84,9 +84,10 @@ def test_many_structural_problems_reported_together(tmp_path, resolver):
     assert "scheme = 'jakobi' (did you mean 'jacobi'?)" in text
     assert "step_multiple.noise = 0" in text
     assert "unknown key 'stepsize' (did you mean 'step'?)" in text
-    assert "[flight] throttle_takeoff = 1.5: outside the allowed range 0..1 (SI)" in text
+    # the ranges are the model description's min/max (written from enoise_fmi.ranges), in its unit
+    assert "[flight] throttle_takeoff = 1.5: outside the allowed range 0..1" in text
     assert "theta_climb_deg = 'ten': a '_deg' key needs a number" in text
-    assert "[flight] mass = -3.0: outside the allowed range 5000..20000 (SI)" in text
+    assert "[flight] mass = -3.0: outside the allowed range 5000..20000 kg" in text
     assert "result_dir = '../../etc'" in text
     assert "'flightx' is not of the form 'instance.variable'" in text
     assert "[sweep] 'wing.span': no instance 'wing'" in text
