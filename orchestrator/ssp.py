@@ -45,6 +45,7 @@ from urllib.parse import quote, unquote, urlsplit
 from xml.etree import ElementTree as ET
 
 from enoise.errors import ScenarioError
+from orchestrator import validation
 from orchestrator.system import Component, Connection, ParameterValue, Settings, System, stop_conditions
 
 NS_SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -225,22 +226,12 @@ def _format_value(type_name: str, value: ParameterValue) -> str:
 
 
 def _check_value(type_name: str, value: object) -> str | None:
-    """Why ``value`` cannot be given to an FMU variable of ``type_name`` (None if it can)."""
-    if type_name == "Real":
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            return f"needs a number, got {type(value).__name__} {value!r}"
-        return None
-    if type_name == "Integer":
-        if isinstance(value, bool) or not isinstance(value, int):
-            return f"needs an integer, got {type(value).__name__} {value!r}"
-        if not _INT32[0] <= value <= _INT32[1]:
-            return f"{value} is outside the 32-bit range of an FMI Integer"
-        return None
-    if type_name == "Boolean":
-        return None if isinstance(value, bool) else f"needs true/false, got {value!r}"
-    if type_name == "String":
-        return None if isinstance(value, str) else f"needs a string, got {value!r}"
-    return f"FMU variable type {type_name} cannot be exported (only {', '.join(_TYPES)})"
+    """Why ``value`` cannot be given to an FMU variable of ``type_name`` (None if it can):
+    orchestrator.validation.type_problem, for the types an SSV can hold (_TYPES)."""
+    if type_name not in _TYPES:
+        return f"FMU variable type {type_name} cannot be exported (only {', '.join(_TYPES)})"
+    why = validation.type_problem(type_name, value)
+    return None if why is None else f"{why}, got {type(value).__name__} {value!r}"
 
 
 def _parameter_set(component: Component, variables: dict, problems: list[str]) -> ET.Element:
@@ -552,6 +543,8 @@ def _read_extracted(workdir: Path, names: set[str], problems: _Problems) -> Syst
     comp_els = [] if elements is None else list(elements)
     components: list[dict] = []
     connectors: dict[str, set[str]] = {}
+    models_read: dict[str, validation.ModelInfo | None] = {}
+    origins: dict[tuple[str, str], validation.Origin] = {}
     unreadable: set[str] = set()  # components already reported: their connections are not
     for el in comp_els:
         if el.tag != _q(NS_SSD, "Component"):
@@ -566,6 +559,8 @@ def _read_extracted(workdir: Path, names: set[str], problems: _Problems) -> Syst
             problems.add(m, f"ssd:Component name={comp['name']!r}", "name is used twice")
             continue
         connectors[comp["name"]] = comp.pop("connectors")
+        models_read[comp["name"]] = comp.pop("model")
+        origins.update(comp.pop("origins"))
         components.append(comp)
     if not components and not problems.items:
         problems.add(m, "ssd:System/ssd:Elements", "has no ssd:Component")
@@ -620,8 +615,23 @@ def _read_extracted(workdir: Path, names: set[str], problems: _Problems) -> Syst
     extra = {}
     if "source" in {f.name for f in dataclasses.fields(System)}:
         extra["source"] = problems.ssp  # where it was read from (run metadata)
-    return System(components=tuple(built), connections=tuple(connections),
-                  settings=settings_obj, name=name, **extra)
+    system = System(components=tuple(built), connections=tuple(connections),
+                    settings=settings_obj, name=name, **extra)
+    _validate(system, {k: v for k, v in models_read.items() if v is not None}, origins, problems)
+    return system
+
+
+def _validate(system: System, models: dict, origins: dict, problems: _Problems) -> None:
+    """The one validation of a system (orchestrator.validation: parameters against the model
+    descriptions' types, ranges and allowed values; connections; named outputs), each problem
+    naming the member and element it came from."""
+    labels = validation.Labels(connection=f"{SSD_NAME}: ssd:Connection", cut=f"{SSD_NAME}: en:Cut",
+                               stop_when=f"{SSD_NAME}: en:Settings stopWhen",
+                               progress=f"{SSD_NAME}: en:Field progress", outputs=f"{SSD_NAME}: en:Output",
+                               instances={c.name: f"{SSD_NAME}: ssd:Component name={c.name!r}:"
+                                          for c in system.components})
+    problems.items += [f"{problems.ssp}: {p}" for p in validation.system_problems(system, models, origins, labels)]
+    problems.raise_if_any()
 
 
 def _read_component(workdir: Path, names: set[str], el: ET.Element,
@@ -647,10 +657,12 @@ def _read_component(workdir: Path, names: set[str], el: ET.Element,
         problems.add(m, where, f"source {source!r} is not in the package")
         return None
     fmu = workdir / source
-    errors: list[str] = []
-    variables = _fmu_variables(Component(name=name, fmu=fmu), errors)
-    for e in errors:
-        problems.add(source, where, e)
+    try:
+        model = validation.read_model(fmu)
+    except validation.ModelReadError as exc:
+        problems.add(source, where, str(exc))
+        model = None
+    variables = None if model is None else model.variables
     connectors: set[str] = set()
     cons_el = el.find(_q(NS_SSD, "Connectors"))
     for i, c in enumerate([] if cons_el is None else list(cons_el)):
@@ -665,24 +677,19 @@ def _read_component(workdir: Path, names: set[str], el: ET.Element,
             problems.add(m, cwhere, f"FMU {source} has no variable {cname!r}")
         connectors.add(cname)
     parameters: dict[str, ParameterValue] = {}
+    labels: dict[str, str] = {}
     bind_el = el.find(_q(NS_SSD, "ParameterBindings"))
     for i, b in enumerate([] if bind_el is None else list(bind_el)):
         _read_binding(workdir, names, b, f"{where}/ssd:ParameterBinding[{i + 1}]",
-                      parameters, problems)
-    if variables is not None:
-        for pname, value in parameters.items():
-            var = variables.get(pname)
-            if var is None:
-                problems.add(m, where, f"parameter {pname!r}: FMU {source} has no such variable")
-                continue
-            why = _check_value(var.type, value)
-            if why:
-                problems.add(m, where, f"parameter {pname!r} ({var.type}): {why}")
-    return {"name": name, "fmu": fmu, "parameters": parameters, "connectors": connectors}
+                      parameters, problems, labels)
+    # the values are checked with the whole system (_validate), named by their SSV parameter
+    origins = {(name, p): validation.Origin(labels[p]) for p in parameters}
+    return {"name": name, "fmu": fmu, "parameters": parameters, "connectors": connectors,
+            "model": model, "origins": origins}
 
 
 def _read_binding(workdir: Path, names: set[str], b: ET.Element, where: str,
-                  parameters: dict, problems: _Problems) -> None:
+                  parameters: dict, problems: _Problems, labels: dict) -> None:
     m = SSD_NAME
     if b.tag != _q(NS_SSD, "ParameterBinding"):
         problems.add(m, where, f"unexpected element <{b.tag}>")
@@ -743,6 +750,7 @@ def _read_binding(workdir: Path, names: set[str], b: ET.Element, where: str,
         if pname in parameters:
             problems.add(member, pwhere, "parameter is bound twice")
         parameters[pname] = value
+        labels[pname] = f"{member}: {pwhere}"
 
 
 def _parse_value(type_name: str, text: str) -> ParameterValue:
