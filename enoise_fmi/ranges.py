@@ -4,8 +4,9 @@
   fmi2ExitInitializationMode, inputs at every fmi2DoStep, refused with the limits named),
 - the ``min``/``max`` attributes the build writes into each ``modelDescription.xml``
   (``orchestrator.build``),
-- the scenario validation (``orchestrator.scenario``: ``PARAMETER_RANGES``,
-  ``PARAMETER_CHOICES`` and the model descriptions' ``min``/``max``).
+- the validation of scenarios, SSP packages and systems given to the master
+  (``orchestrator.validation``), which reads the ranges as the model descriptions'
+  ``min``/``max`` and takes ``PARAMETER_CHOICES`` by model name.
 
 Values in SI (m, s, kg, N, Pa, K, rad). A parameter range is the validity range of the model
 behind it (the ``enoise`` models check their own, narrower or equal, conditions again, e.g. a

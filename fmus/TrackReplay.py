@@ -2,8 +2,8 @@
 
 Thin pythonfmu wrapper of :class:`enoise.track.Track` (the CSV columns, interpolation and
 checks are documented there): the track is read and validated in exit_initialization_mode
-(every problem logged and raised -> fmi2Error); do_step publishes the track's state at the
-end of the step.  The outputs carry F16Flight's names and units, so the engine and noise FMUs
+(every problem logged and raised -> fmi2Fatal, the status pythonfmu 0.7 gives an exception);
+do_step publishes the track's state at the end of the step.  The outputs carry F16Flight's names and units, so the engine and noise FMUs
 run on the track unchanged.  ``finished`` turns true at the track's last sample.  No physics
 here.
 """

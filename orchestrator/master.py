@@ -3,9 +3,11 @@
 Algorithm: fixed communication step h, time t_n = start + n h (never
 accumulated):
 
-1. validate the whole system first (instances, FMU files, variables, connection types, cut
-   edges, stop condition, recorded names, step multiples); every problem is reported at once
-   in a :class:`~enoise.errors.ScenarioError`;
+1. validate the whole system first, on the FMUs' model descriptions and before any FMU is
+   loaded (:mod:`orchestrator.validation`, the same checks a scenario and an SSP package get:
+   parameters against their type, min/max and allowed values, connections, cut edges, stop
+   condition, progress and recorded names; here also the settings, step multiples and output
+   files); every problem is reported at once in a :class:`~enoise.errors.ScenarioError`;
 2. load each FMU with fmpy (``FMU2Slave``), instantiate, ``setupExperiment``, set parameters
    (Real/Integer/Boolean/String by the type in ``modelDescription.xml``; keys ending in
    ``_deg``/``_kt``/``_ft`` are converted to SI when the FMU has the SI name), enter and
@@ -30,9 +32,10 @@ accumulated):
 6. stop at the stop time, or after the step at which the Boolean ``Settings.stop_when``
    becomes true.
 
-Failures: an FMU returning fmi2Discard/fmi2Error/fmi2Fatal, or a non-finite Real output,
-stops the run with a message naming the instance, the time, the status and the FMU's last
-inputs; an FMU failing at fmi2Terminate fails a run that was done. SIGINT (any number of
+Failures: an FMU call returning fmi2Discard, fmi2Error or fmi2Fatal (the pythonfmu 0.7 FMUs
+built here return fmi2Discard from a refused step and fmi2Fatal from an exception, never
+fmi2Error), or a non-finite Real output, stops the run with a message naming the instance,
+the time, the status and the FMU's last inputs; an FMU failing at fmi2Terminate fails a run that was done. SIGINT (any number of
 times), SIGTERM and SIGHUP only set a flag (:mod:`orchestrator.signals`) that is checked
 between the initialisation calls and once per step; the run then stops as ``interrupted``.
 The results up to the last completed step are kept and written with that status.
@@ -53,6 +56,12 @@ it are rejected (:func:`safe_result_path`); without a result folder they are pas
 
 Per-step overhead is kept low: value references and ctypes buffers are resolved once, each FMU
 gets one fmi2SetReal / fmi2GetReal call per step for all its connected Reals.
+
+Layers, as FMPy keeps its raw ``fmi2*`` calls apart from its simulation loop: this module holds
+:func:`simulate` (validate, lock the result folder, run, write) and its validation;
+:mod:`orchestrator.fmu_instance` every fmpy call and status; :mod:`orchestrator.stepping` the
+schedule, initialisation and stepping loop; :mod:`orchestrator.recorder` the record, the
+metadata and the files; :mod:`orchestrator.cases` the worker processes of :func:`run_cases`.
 """
 
 from __future__ import annotations
