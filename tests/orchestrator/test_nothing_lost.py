@@ -140,14 +140,16 @@ def test_fault_between_two_result_files_falls_back(demo_fmus, tmp_path, monkeypa
     fallback_root = tmp_path / "fallback"
     monkeypatch.setenv("ENOISE_FALLBACK_DIR", str(fallback_root))
     folder = (tmp_path / "run").resolve()
-    real = master.write_npz_atomic
+    import orchestrator.recorder as recorder
+
+    real = recorder.write_npz_atomic
 
     def full_disk(path, **arrays):
         if Path(path).parent == folder:
             raise OSError(errno.ENOSPC, "No space left on device")
         return real(path, **arrays)
 
-    monkeypatch.setattr(master, "write_npz_atomic", full_disk)
+    monkeypatch.setattr(recorder, "write_npz_atomic", full_disk)
     system = demo_system(demo_fmus, stop=0.5, parameters={"observer": {"result_path": "observer.npz"}})
     res = master.simulate(system, folder, progress=False)
     assert res.status == "failed"
