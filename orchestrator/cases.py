@@ -70,6 +70,104 @@ def _worker(conn, system: System, result_dir: Path | None) -> None:
         os._exit(0)
 
 
+def _no_result(kind: str, msg: str, result_dir) -> RunResult:
+    """The RunResult of a case without a run (``kind`` "failed" or "interrupted")."""
+    return RunResult(np.zeros(0), {}, kind, msg, Path(result_dir) if result_dir else None,
+                     [msg], 0.0, {"status": kind, "message": msg})
+
+
+class _Workers:
+    """The worker processes of :func:`run_cases`: started one per case, ``workers`` at a time,
+    each sending its RunResult (or its problems) through a pipe."""
+
+    def __init__(self, systems: list[System], dirs: list, workers: int, timeout: float | None):
+        self.ctx = multiprocessing.get_context("spawn")
+        self.systems, self.dirs = systems, dirs
+        self.workers, self.timeout = max(1, workers), timeout
+        self.results: list[RunResult | None] = [None] * len(systems)
+        self.pending = list(range(len(systems)))
+        self.running: list[tuple[int, object, object, float]] = []
+        self.stopping = False
+
+    def failed(self, i: int, msg: str) -> RunResult:
+        return _no_result("failed", msg, self.dirs[i])
+
+    def interrupted(self, i: int, why: str = "not run") -> RunResult:
+        return _no_result("interrupted", f"case {i}: {why} (interrupted)", self.dirs[i])
+
+    def start_due(self) -> None:
+        """Start pending cases while fewer than ``workers`` run."""
+        while self.pending and len(self.running) < self.workers:
+            i = self.pending.pop(0)
+            parent, child = self.ctx.Pipe(duplex=False)
+            proc = self.ctx.Process(target=_worker, args=(child, self.systems[i], self.dirs[i]), daemon=True)
+            proc.start()
+            child.close()
+            self.running.append((i, proc, parent, _time.monotonic()))
+
+    def finish(self, i: int, proc, parent) -> None:
+        """Take case i's result from its pipe (or name why there is none) and end its worker."""
+        try:
+            if parent.poll():
+                kind, payload = parent.recv()
+                if kind == "ok":
+                    self.results[i] = payload
+                elif kind == "scenario":
+                    self.results[i] = self.failed(i, "invalid case: " + "; ".join(payload))
+                else:
+                    self.results[i] = self.failed(i, f"case {i} raised in its worker: {payload}")
+        except (EOFError, OSError):
+            pass  # the worker died before it sent a result: reported just below
+        proc.join(timeout=30)
+        if self.results[i] is None and self.stopping:
+            self.results[i] = self.interrupted(i, "stopped while its worker started")
+        elif self.results[i] is None:
+            self.results[i] = self.failed(i, f"case {i}: worker process exited with code {proc.exitcode} without a result")
+        parent.close()
+
+    def poll(self) -> None:
+        """Finish the workers that are done, kill those past the timeout."""
+        still = []
+        for i, proc, parent, started in self.running:
+            # a finished worker has sent its result (or died): the pipe is readable
+            if parent.poll(0.05) or not proc.is_alive():
+                self.finish(i, proc, parent)
+            elif self.timeout is not None and _time.monotonic() - started > self.timeout:
+                proc.kill()
+                proc.join()
+                self.results[i] = self.failed(i, f"case {i}: timed out after {self.timeout:g} s")
+                parent.close()
+            else:
+                still.append((i, proc, parent, started))
+        self.running = still
+
+    def stop(self) -> None:
+        """Ctrl-C on a terminal reaches the workers too, SIGTERM/SIGHUP to this process do not:
+        every running worker is sent SIGTERM (to its run the same stop request), stops as
+        "interrupted" and writes its results; collect those, mark the cases not started."""
+        self.stopping = True
+        for i in self.pending:
+            self.results[i] = self.interrupted(i)
+        self.pending = []
+        for _, proc, _, _ in self.running:
+            if proc.is_alive():
+                proc.terminate()
+        deadline = _time.monotonic() + 30
+        for i, proc, parent, _ in self.running:
+            if parent.poll(max(0.0, deadline - _time.monotonic())) or not proc.is_alive():
+                self.finish(i, proc, parent)
+            else:
+                proc.kill()
+                proc.join()
+                self.results[i] = self.interrupted(i, "its worker did not stop within 30 s and was killed")
+        self.running = []
+
+    def kill_all(self) -> None:
+        for _, proc, _, _ in self.running:
+            proc.kill()
+            proc.join()
+
+
 def run_cases(
     systems: Sequence[System],
     result_dirs: Sequence[Path | None] | None = None,
@@ -81,9 +179,7 @@ def run_cases(
     ``cluster`` ("local" or a Dask scheduler address), as tasks on a Dask cluster
     (:func:`orchestrator.distributed.run_cases_dask`, each case in its own interpreter there).
 
-    pythonfmu FMUs must not be loaded and freed repeatedly in one process (crashes at the
-    second instantiation and heap corruption at exit reported upstream,
-    github.com/NTNU-IHB/PythonFMU/issues/213 and /228), so every case gets a new interpreter. ``workers`` cases run at a time.
+    Every case gets a new interpreter (module docstring); ``workers`` cases run at a time.
     A worker that crashes or times out (``timeout`` [s] per case) gives a RunResult with
     status "failed" naming the exit code; a ScenarioError in a case gives a "failed" result
     listing its problems. Results are returned in the order of ``systems``.
@@ -100,93 +196,20 @@ def run_cases(
     dirs = list(result_dirs) if result_dirs is not None else [None] * len(systems)
     if len(dirs) != len(systems):
         raise ValueError(f"{len(systems)} systems but {len(dirs)} result folders")
-    ctx = multiprocessing.get_context("spawn")
-    results: list[RunResult | None] = [None] * len(systems)
-    pending = list(range(len(systems)))
-    running: list[tuple[int, object, object, float]] = []
-
-    def failed(i: int, msg: str) -> RunResult:
-        return RunResult(np.zeros(0), {}, "failed", msg, Path(dirs[i]) if dirs[i] else None,
-                         [msg], 0.0, {"status": "failed", "message": msg})
-
-    def finish(i: int, proc, parent) -> None:
-        msg = None
-        try:
-            if parent.poll():
-                kind, payload = parent.recv()
-                if kind == "ok":
-                    results[i] = payload
-                elif kind == "scenario":
-                    results[i] = failed(i, "invalid case: " + "; ".join(payload))
-                else:
-                    results[i] = failed(i, f"case {i} raised in its worker: {payload}")
-        except (EOFError, OSError):
-            pass  # the worker died before it sent a result: reported just below
-        proc.join(timeout=30)
-        if results[i] is None and stopping:
-            results[i] = interrupted(i, "stopped while its worker started")
-        elif results[i] is None:
-            msg = f"case {i}: worker process exited with code {proc.exitcode} without a result"
-            results[i] = failed(i, msg)
-        parent.close()
-
-    def interrupted(i: int, why: str = "not run") -> RunResult:
-        msg = f"case {i}: {why} (interrupted)"
-        return RunResult(np.zeros(0), {}, "interrupted", msg, Path(dirs[i]) if dirs[i] else None,
-                         [msg], 0.0, {"status": "interrupted", "message": msg})
-
-    stopping = False
+    pool = _Workers(systems, dirs, workers, timeout)
     old_handlers = {}
     if threading.current_thread() is threading.main_thread():
         for sig in STOP_SIGNALS:
             if sig != signal.SIGINT:
                 old_handlers[sig] = signal.signal(sig, raise_terminated)
     try:
-        while pending or running:
-            while pending and len(running) < max(1, workers):
-                i = pending.pop(0)
-                parent, child = ctx.Pipe(duplex=False)
-                proc = ctx.Process(target=_worker, args=(child, systems[i], dirs[i]), daemon=True)
-                proc.start()
-                child.close()
-                running.append((i, proc, parent, _time.monotonic()))
-            still = []
-            for i, proc, parent, started in running:
-                # a finished worker has sent its result (or died): the pipe is readable
-                if parent.poll(0.05) or not proc.is_alive():
-                    finish(i, proc, parent)
-                elif timeout is not None and _time.monotonic() - started > timeout:
-                    proc.kill()
-                    proc.join()
-                    results[i] = failed(i, f"case {i}: timed out after {timeout:g} s")
-                    parent.close()
-                else:
-                    still.append((i, proc, parent, started))
-            running = still
+        while pool.pending or pool.running:
+            pool.start_due()
+            pool.poll()
     except KeyboardInterrupt:
-        # Ctrl-C on a terminal reaches the workers too, SIGTERM/SIGHUP to this process do not:
-        # every running worker is sent SIGTERM (to its run the same stop request), stops as
-        # "interrupted" and writes its results; collect those, mark the cases not started.
-        stopping = True
-        for i in pending:
-            results[i] = interrupted(i)
-        pending = []
-        for i, proc, parent, _ in running:
-            if proc.is_alive():
-                proc.terminate()
-        deadline = _time.monotonic() + 30
-        for i, proc, parent, _ in running:
-            if parent.poll(max(0.0, deadline - _time.monotonic())) or not proc.is_alive():
-                finish(i, proc, parent)
-            else:
-                proc.kill()
-                proc.join()
-                results[i] = interrupted(i, "its worker did not stop within 30 s and was killed")
-        running = []
+        pool.stop()
     finally:
         for sig, old in old_handlers.items():
             signal.signal(sig, old)
-        for i, proc, parent, _ in running:
-            proc.kill()
-            proc.join()
-    return [r for r in results]  # type: ignore[misc]
+        pool.kill_all()
+    return list(pool.results)  # type: ignore[arg-type]

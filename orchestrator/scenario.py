@@ -297,6 +297,7 @@ def load_scenario_file(path: Path | str, fmu_resolver: Callable[[str], Path] | N
                                progress="[simulation] progress", outputs="[outputs] record",
                                instances={inst: f"[{inst}]" for inst in instances})
     problems += [f"{where}: {p}" for p in validation.system_problems(system, models, origins, labels)]
+    problems += [f"{where}: {p}" for p in validation.output_request_problems(system, models, origins)]
     problems += [f"{where}: {p}" for p in _sweep_problems(sweep, models)]
     if problems:
         raise ScenarioError(list(dict.fromkeys(problems)))

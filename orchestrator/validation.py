@@ -11,7 +11,9 @@ are read from the ``.fmu`` files without loading or instantiating anything.
 What a model description cannot say comes from :mod:`enoise_fmi.ranges` by model name: the
 allowed values of String parameters (``PARAMETER_CHOICES``), the names of comma-separated
 lists (:data:`PARAMETER_LISTS`), ordered pairs (:data:`ORDERED_PARAMETERS`), and the JetNoise
-receiver grid, receiver lines and footprint times, checked as the FMU will check them.
+receiver grid, checked as the FMU will check it. :func:`output_request_problems` adds, for a
+scenario file, what the file contradicts itself in (receiver lines outside its grid, footprint
+times outside its run), which the FMU does not refuse.
 
 Each front end says where a value came from with an :class:`Origin` (a scenario key as
 written, with its unit suffix; an SSV parameter; ``instance.variable`` for a system built in
@@ -36,6 +38,7 @@ from .units import SUFFIX_FACTORS, to_si
 
 __all__ = ["Variable", "ModelInfo", "Origin", "ModelReadError", "read_model", "type_problem",
            "parameter_problems", "connection_problems", "reference_problems", "system_problems",
+           "output_request_problems",
            "suffix_unit_problem", "resolve_parameter", "split_ref", "suggest",
            "PARAMETER_LISTS", "ORDERED_PARAMETERS", "CONNECTABLE_TYPES", "INT32",
            "SUFFIX_QUANTITIES"]
@@ -414,20 +417,24 @@ def _ordered_problems(inst: str, model: ModelInfo, params: dict, label) -> list[
     return out
 
 
-def _noise_problems(inst: str, model: ModelInfo, params: dict, start: float, stop: float, label,
-                    inst_label: str) -> list[str]:
-    """JetNoise: the receiver grid (enoise_fmi.ranges.grid_problem, the FMU's own check),
-    receiver lines inside the grid, footprint times inside the run, phase names."""
+def _grid_problems(inst: str, model: ModelInfo, params: dict, inst_label: str) -> list[str]:
+    """JetNoise: the receiver grid as the FMU will check it (enoise_fmi.ranges.grid_problem),
+    FMU start values standing in for values not given."""
     if model.model_name != "JetNoise":
         return []
-    out = []
     values = {k: params.get(k, model.start_value(k)) for k in _RANGES.GRID_KEYS}
     ordered = all(_is_number(values[a]) and _is_number(values[b]) and values[a] < values[b]
                   for a, b in (("grid_x_min", "grid_x_max"), ("grid_y_min", "grid_y_max")))
     problem = _RANGES.grid_problem(values) if ordered else None  # else reported as unordered
-    if problem:
-        out.append(f"{inst_label} {problem}")
-    y_min, y_max = values["grid_y_min"], values["grid_y_max"]
+    return [f"{inst_label} {problem}"] if problem else []
+
+
+def _noise_output_problems(inst: str, model: ModelInfo, params: dict, start: float, stop: float,
+                           label) -> list[str]:
+    """JetNoise: receiver lines inside the grid, footprint times inside the run, phase names."""
+    out = []
+    y_min = params.get("grid_y_min", model.start_value("grid_y_min"))
+    y_max = params.get("grid_y_max", model.start_value("grid_y_max"))
     if "receiver_lines_y" in params and _is_number(y_min) and _is_number(y_max):
         lines = _number_list(params["receiver_lines_y"])
         if lines is None:
@@ -447,6 +454,24 @@ def _noise_problems(inst: str, model: ModelInfo, params: dict, start: float, sto
     names = params.get("phase_names")
     if "phase_names" in params and not (isinstance(names, str) and all(n.strip() for n in names.split(";"))):
         out.append(f"{label(inst, 'phase_names')} = {names!r}: expected names separated by ';', none empty")
+    return out
+
+
+def output_request_problems(system: System, models: Mapping[str, ModelInfo],
+                            origins: Mapping[tuple[str, str], Origin] | None = None) -> list[str]:
+    """What a scenario asks of the JetNoise outputs that its own file contradicts: receiver
+    lines outside its grid, footprint times outside its run, malformed lists. The FMU does not
+    refuse these (a line or footprint outside is left empty), so a system built in Python or
+    read from an SSP may carry them (e.g. a run shortened for a test); a scenario file states
+    both sides, and gets them reported."""
+    origins = origins or {}
+    s = system.settings
+    out: list[str] = []
+    for comp in system.components:
+        model = models.get(comp.name)
+        if model is not None and model.model_name == "JetNoise":
+            out += _noise_output_problems(comp.name, model, comp.parameters, float(s.start), float(s.stop),
+                                          lambda i, k: (origins.get((i, k)) or Origin(f"{i}.{k}")).label)
     return out
 
 
@@ -512,8 +537,7 @@ def system_problems(system: System, models: Mapping[str, ModelInfo],
             var, v, _ = resolve_parameter(model, key, value)
             si[var.name if var is not None else key] = v
         out += _ordered_problems(comp.name, model, si, label)
-        out += _noise_problems(comp.name, model, si, float(s.start), float(s.stop), label,
-                               (labels.instances or {}).get(comp.name, f"{comp.name}:"))
+        out += _grid_problems(comp.name, model, si, (labels.instances or {}).get(comp.name, f"{comp.name}:"))
     targets: dict[str, Connection] = {}
     for c in system.connections:
         where = (labels.connections or {}).get(c, labels.connection)
