@@ -42,7 +42,7 @@ PARAMETER_RANGES: dict[str, dict[str, tuple[float, float]]] = {
         "theta_climb": (-30.0 * _DEG, 30.0 * _DEG),
         "throttle_takeoff": (0.0, 1.0),
         "throttle_climb": (0.0, 1.0),
-        "V_cas_climb": (40.0, 450.0),
+        "V_cas_climb": (40.0, 400.0),  # enoise.flight.simulation.F16Parameters allows up to 400 m/s
         "h_final": (0.0, 15000.0),
         "t_max": (0.0, 7200.0),
         "dT_isa": (-60.0, 60.0),

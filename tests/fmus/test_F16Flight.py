@@ -220,7 +220,7 @@ def test_turn(f16_fmu, tmp_path, thrust_source):
     (dict(mass=-1.0), "mass"),
     (dict(throttle_takeoff=1.5), "throttle_takeoff"),
     (dict(theta_climb=0.6), "theta_climb"),
-    (dict(V_cas_climb=30.0), "V_cas_climb = 30.0 outside its range 40..450"),
+    (dict(V_cas_climb=30.0), "V_cas_climb = 30.0 outside its range 40..400"),
     (dict(h0=500.0, h_final=300.0), "h_final"),
     (dict(procedure="landing"), "procedure"),
     (dict(aero_model="midfi"), "aero_model"),

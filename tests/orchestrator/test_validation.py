@@ -122,3 +122,25 @@ def test_suffixed_value_shown_in_its_unit(tmp_path, resolver):
     problems = _problems(load)
     assert _matching(problems, r"\[flight\] h0_ft.*") == [
         f"[flight] h0_ft = -10.0: outside the allowed range 0..{12000 / 0.3048:.6g} ft"], problems
+
+
+#: Lower bounds of the range table that the flight model excludes: it asks for t_max > 0 and
+#: level_duration > 0 (F16Parameters.problems), which an FMI min (inclusive) cannot state.
+_OPEN_LOWER_BOUNDS = ("t_max", "level_duration")
+
+
+def test_range_table_within_the_flight_model():
+    """Every F16Flight range of enoise_fmi.ranges (the model description's min/max, what the
+    validation allows) is accepted by the flight model's own checks at both ends
+    (reference: enoise.flight.simulation.F16Parameters.problems, level procedure, where no
+    procedure rule applies), so a value the validation passes is not refused at
+    initialisation. Before, V_cas_climb allowed 40..450 m/s against the model's 0..400 m/s."""
+    from enoise.flight.simulation import F16Parameters
+
+    refused = []
+    for key, (lo, hi) in PARAMETER_RANGES["F16Flight"].items():
+        for bound in ((hi,) if key in _OPEN_LOWER_BOUNDS else (lo, hi)):
+            problems = [p for p in F16Parameters(procedure="level", **{key: bound}).problems()
+                        if p.startswith(f"{key} ")]
+            refused += problems
+    assert refused == [], refused
