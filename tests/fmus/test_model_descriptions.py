@@ -72,4 +72,4 @@ def test_enoise_info_shows_ranges_and_display_units(built_fmu):
     assert out.returncode == 0, out.stderr
     assert "default experiment: start 0.0 s, stop 300.0 s, step 0.05 s" in out.stdout
     line = next(ln for ln in out.stdout.splitlines() if ln.startswith("V_cas_climb "))
-    assert "Airspeed" in line and "kt (x1.94384)" in line and "40.0" in line and "450.0" in line
+    assert "Airspeed" in line and "kt (x1.94384)" in line and "40.0" in line and "400.0" in line
