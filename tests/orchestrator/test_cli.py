@@ -1,7 +1,7 @@
 """The `enoise` CLI (orchestrator/cli.py) through subprocess, on the demonstration FMUs.
 
 Reference: the CLI's exit-code contract (0 done, 1 run failed, 2 bad input, no traceback on bad
-input) and the result-folder layout of orchestrator/master.py.
+input) and the result-folder layout of orchestrator/recorder.py.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ and SIGHUP end a run as "interrupted" with its results written, a sweep's worker
 their parent, an FMU failing at terminate fails the run.
 
 Reference: the exit-code contract of orchestrator/cli.py (0 done, 1 failed or interrupted,
-2 bad input, no traceback) and the result-folder layout of orchestrator/master.py
+2 bad input, no traceback) and the result-folder layout of orchestrator/recorder.py
 (timeseries.csv, timeseries.npz, metadata.json, the FMUs' own files).
 """
 
