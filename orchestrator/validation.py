@@ -38,7 +38,7 @@ from .units import SUFFIX_FACTORS, to_si
 
 __all__ = ["Variable", "ModelInfo", "Origin", "ModelReadError", "read_model", "type_problem",
            "parameter_problems", "connection_problems", "reference_problems", "system_problems",
-           "output_request_problems",
+           "output_request_problems", "Labels", "SUFFIX_UNITS",
            "suffix_unit_problem", "resolve_parameter", "split_ref", "suggest",
            "PARAMETER_LISTS", "ORDERED_PARAMETERS", "CONNECTABLE_TYPES", "INT32",
            "SUFFIX_QUANTITIES"]
