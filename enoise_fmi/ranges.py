@@ -4,8 +4,9 @@
   fmi2ExitInitializationMode, inputs at every fmi2DoStep, refused with the limits named),
 - the ``min``/``max`` attributes the build writes into each ``modelDescription.xml``
   (``orchestrator.build``),
-- the scenario validation (``orchestrator.scenario``: ``PARAMETER_RANGES``,
-  ``PARAMETER_CHOICES`` and the model descriptions' ``min``/``max``).
+- the validation of scenarios, SSP packages and systems given to the master
+  (``orchestrator.validation``), which reads the ranges as the model descriptions'
+  ``min``/``max`` and takes ``PARAMETER_CHOICES`` by model name.
 
 Values in SI (m, s, kg, N, Pa, K, rad). A parameter range is the validity range of the model
 behind it (the ``enoise`` models check their own, narrower or equal, conditions again, e.g. a
@@ -41,7 +42,7 @@ PARAMETER_RANGES: dict[str, dict[str, tuple[float, float]]] = {
         "theta_climb": (-30.0 * _DEG, 30.0 * _DEG),
         "throttle_takeoff": (0.0, 1.0),
         "throttle_climb": (0.0, 1.0),
-        "V_cas_climb": (40.0, 450.0),
+        "V_cas_climb": (40.0, 400.0),  # enoise.flight.simulation.F16Parameters allows up to 400 m/s
         "h_final": (0.0, 15000.0),
         "t_max": (0.0, 7200.0),
         "dT_isa": (-60.0, 60.0),

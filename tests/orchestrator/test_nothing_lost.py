@@ -4,7 +4,7 @@ and SIGHUP end a run as "interrupted" with its results written, a sweep's worker
 their parent, an FMU failing at terminate fails the run.
 
 Reference: the exit-code contract of orchestrator/cli.py (0 done, 1 failed or interrupted,
-2 bad input, no traceback) and the result-folder layout of orchestrator/master.py
+2 bad input, no traceback) and the result-folder layout of orchestrator/recorder.py
 (timeseries.csv, timeseries.npz, metadata.json, the FMUs' own files).
 """
 
@@ -140,14 +140,16 @@ def test_fault_between_two_result_files_falls_back(demo_fmus, tmp_path, monkeypa
     fallback_root = tmp_path / "fallback"
     monkeypatch.setenv("ENOISE_FALLBACK_DIR", str(fallback_root))
     folder = (tmp_path / "run").resolve()
-    real = master.write_npz_atomic
+    import orchestrator.recorder as recorder
+
+    real = recorder.write_npz_atomic
 
     def full_disk(path, **arrays):
         if Path(path).parent == folder:
             raise OSError(errno.ENOSPC, "No space left on device")
         return real(path, **arrays)
 
-    monkeypatch.setattr(master, "write_npz_atomic", full_disk)
+    monkeypatch.setattr(recorder, "write_npz_atomic", full_disk)
     system = demo_system(demo_fmus, stop=0.5, parameters={"observer": {"result_path": "observer.npz"}})
     res = master.simulate(system, folder, progress=False)
     assert res.status == "failed"
