@@ -134,7 +134,8 @@ def cmd_run(args) -> int:
                          f"{args.workers} worker process(es) at a time")
                 print(f"{len(cases)} case(s), {where}", file=sys.stderr)
                 with ResultDirLock(top):  # one sweep at a time writes this folder
-                    res = run_cases([s for _, s in cases], dirs, workers=args.workers, cluster=cluster)
+                    res = run_cases([s for _, s in cases], dirs, workers=args.workers, cluster=cluster,
+                                    progress=progress)
                 results = list(zip([label for label, _ in cases], res))
         except ScenarioError as exc:
             _print_problems(f"{path} is invalid", exc.problems)
@@ -176,6 +177,14 @@ def _add_cluster_options(parser) -> None:
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="run the cases on a running Dask cluster, e.g. tcp://10.0.0.5:8786 "
                              "(FMUs are shipped to its workers, results gathered here)")
+
+
+def _add_progress_options(parser, what: str) -> None:
+    g = parser.add_mutually_exclusive_group()
+    g.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help=f"show {what} (default: only on a terminal); a sweep names the cases "
+                        "not done at the end")
+    g.add_argument("--no-progress", dest="progress", action="store_false")
 
 
 def _report(label: str, result_dir: Path, figures: bool, verbose: bool) -> None:
@@ -228,7 +237,8 @@ def cmd_ops(args) -> int:
         return EXIT_BAD_INPUT
     result_dir = Path(args.result_dir) if args.result_dir else (ops.result_dir or Path("results") / path.stem)
     try:
-        summary, text, runs = run_operations(ops, result_dir, workers=args.workers, cluster=_cluster(args))
+        summary, text, runs = run_operations(ops, result_dir, workers=args.workers, cluster=_cluster(args),
+                                             progress=args.progress)
     except ScenarioError as exc:
         _print_problems(f"{path} is invalid", exc.problems)
         return EXIT_BAD_INPUT
@@ -491,10 +501,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="write neither the summary, contour and GeoJSON files nor the figures")
     r.add_argument("-v", "--verbose", action="store_true",
                    help="print the master's statements (Gauss-Seidel order, loop cuts, stop reason)")
-    g = r.add_mutually_exclusive_group()
-    g.add_argument("--progress", dest="progress", action="store_true", default=None,
-                   help="show a progress bar (default: only on a terminal)")
-    g.add_argument("--no-progress", dest="progress", action="store_false")
+    _add_progress_options(r, "a progress bar: of the run, or of the finished cases of a sweep")
     r.set_defaults(func=cmd_run)
 
     o = sub.add_parser("ops", help="a day of traffic: Lden, DNL, Lnight of an operations file",
@@ -512,6 +519,7 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--result-dir", help="result folder (default: [operations] result_dir, else "
                         "results/<file name without extension>)")
     _add_cluster_options(o)
+    _add_progress_options(o, "a progress bar of the finished flights")
     o.set_defaults(func=cmd_ops)
 
     rp = sub.add_parser("report", help="write the summary, contour, GeoJSON and figure files of result folders",

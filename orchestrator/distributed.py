@@ -15,8 +15,9 @@ them into ``result_dirs[i]`` (one sub-folder per case), so the workers need no s
 system for results.  When a worker lacks an FMU file (a remote cluster), the FMUs are
 shipped with the task (``client.scatter``, once per FMU) and written to a cache folder on the
 worker.  A case that fails, whose child crashes or that raises in its task is returned with
-status ``failed`` and a message naming the case; the others go on.  A progress bar (tqdm)
-counts the finished cases.
+status ``failed`` and a message naming the case; the others go on.  A progress bar counts
+the finished cases (:class:`CaseProgress`, shared with the local worker processes of
+:func:`orchestrator.master.run_cases`).
 
 Limits: each case's result files travel through the scheduler's network to the client in
 one message (a 100 m take-off grid with per-phase grids and observer spectra is some 10-50 MB;
@@ -40,7 +41,80 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["run_cases_dask", "local_cluster"]
+__all__ = ["run_cases_dask", "local_cluster", "CaseProgress"]
+
+
+class CaseProgress:
+    """The progress of a set of cases (a sweep, the flights of an operations file): a tqdm bar
+    counting the finished cases, with the number failed so far beside it, and at the end one
+    line counting the cases done and naming each that did not end "done" with its message.
+
+    ``names``: a name per case (its result folder's name, else "case i"); ``show``: draw the
+    bar and the closing line (None: when ``stream`` is a terminal; a case that failed is
+    named at the end even then); ``stream``: default ``sys.stderr``.  Used as a context
+    manager or with :meth:`update` per finished case and :meth:`close`.
+    """
+
+    def __init__(self, names: Sequence[str], show: bool | None = None, stream=None):
+        self.names = list(names)
+        self.stream = stream if stream is not None else sys.stderr
+        isatty = getattr(self.stream, "isatty", lambda: False)()
+        self.show = bool(isatty if show is None else show)
+        self.results: dict[int, object] = {}
+        self.bar = None
+        if self.show and self.names:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=len(self.names), unit="case", desc="cases", file=self.stream,
+                            dynamic_ncols=True)
+
+    @staticmethod
+    def names_of(result_dirs: Sequence[Path | None]) -> list[str]:
+        """A name per case: its result folder's name, or "case i" without a folder."""
+        return [Path(d).name if d is not None else f"case {i}" for i, d in enumerate(result_dirs)]
+
+    def failed(self) -> list[tuple[str, object]]:
+        """(name, RunResult) of each finished case whose status is not "done", in case order."""
+        return [(self.names[i], r) for i, r in sorted(self.results.items())
+                if getattr(r, "status", "failed") != "done"]
+
+    def update(self, i: int, result) -> None:
+        """Case ``i`` finished with the RunResult ``result``."""
+        self.results[i] = result
+        if self.bar is not None:
+            n_failed = len(self.failed())
+            if n_failed:
+                self.bar.set_postfix_str(f"{n_failed} failed", refresh=False)
+            self.bar.update(1)
+
+    def summary(self) -> str:
+        """"cases: D/N done" and, for each case not done, its name, status and message (on
+        one line)."""
+        bad = self.failed()
+        done = sum(1 for r in self.results.values() if getattr(r, "status", "") == "done")
+        line = f"cases: {done}/{len(self.names)} done"
+        if bad:
+            line += f", {len(bad)} not done: " + "; ".join(
+                f"{name} {r.status} ({' '.join(str(r.message).split())})" for name, r in bad)
+        return line
+
+    def close(self, results: Sequence | None = None) -> None:
+        """Close the bar and print the closing line; ``results`` (a RunResult or None per
+        case) adds the cases that ended without :meth:`update` (those an interrupt ended)."""
+        for i, r in enumerate(results or ()):
+            if r is not None and i not in self.results:
+                self.results[i] = r
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+        if self.show or self.failed():
+            print(self.summary(), file=self.stream, flush=True)
+
+    def __enter__(self) -> CaseProgress:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 def _child_main() -> None:
@@ -158,7 +232,7 @@ def run_cases_dask(systems: Sequence, result_dirs: Sequence[Path | None] | None 
         or the address of a running scheduler.
     workers : processes of the local cluster.
     timeout : [s] per case, None for none.
-    progress : progress bar of finished cases (default: on a terminal).
+    progress : progress bar of finished cases (:class:`CaseProgress`; default: on a terminal).
     ship_fmus : send the FMU files with the tasks (default: for a remote scheduler).
     """
     from dask.distributed import Client, as_completed
@@ -182,34 +256,26 @@ def run_cases_dask(systems: Sequence, result_dirs: Sequence[Path | None] | None 
             fut = client.submit(_run_case, system, shipped, timeout, pure=False,
                                 key=f"enoise-case-{i}-{time.time_ns()}")
             futures[fut] = i
-        bar = None
-        show = sys.stderr.isatty() if progress is None else progress
-        if show:
-            from tqdm import tqdm
-
-            bar = tqdm(total=len(systems), unit="case", desc="cases", file=sys.stderr)
-        for fut in as_completed(list(futures)):
-            i = futures[fut]
-            try:
-                kind, payload, files = fut.result()
-            except Exception as exc:  # noqa: BLE001 - a task that raised fails its case only
-                results[i] = _failed(i, dirs[i], f"its task raised on the cluster: {type(exc).__name__}: {exc}")
-            else:
-                if dirs[i] is not None:
-                    d = Path(dirs[i])
-                    for rel, data in files.items():
-                        (d / rel).parent.mkdir(parents=True, exist_ok=True)
-                        (d / rel).write_bytes(data)
-                if kind == "ok":
-                    results[i] = replace(payload, result_dir=Path(dirs[i]) if dirs[i] else None)
-                elif kind == "scenario":
-                    results[i] = _failed(i, dirs[i], "invalid case: " + "; ".join(payload))
+        with CaseProgress(CaseProgress.names_of(dirs), progress) as bar:
+            for fut in as_completed(list(futures)):
+                i = futures[fut]
+                try:
+                    kind, payload, files = fut.result()
+                except Exception as exc:  # noqa: BLE001 - a task that raised fails its case only
+                    results[i] = _failed(i, dirs[i], f"its task raised on the cluster: {type(exc).__name__}: {exc}")
                 else:
-                    results[i] = _failed(i, dirs[i], f"raised in its worker: {payload}")
-            if bar is not None:
-                bar.update(1)
-        if bar is not None:
-            bar.close()
+                    if dirs[i] is not None:
+                        d = Path(dirs[i])
+                        for rel, data in files.items():
+                            (d / rel).parent.mkdir(parents=True, exist_ok=True)
+                            (d / rel).write_bytes(data)
+                    if kind == "ok":
+                        results[i] = replace(payload, result_dir=Path(dirs[i]) if dirs[i] else None)
+                    elif kind == "scenario":
+                        results[i] = _failed(i, dirs[i], "invalid case: " + "; ".join(payload))
+                    else:
+                        results[i] = _failed(i, dirs[i], f"raised in its worker: {payload}")
+                bar.update(i, results[i])
     finally:
         client.close()
         if local is not None:

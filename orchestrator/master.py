@@ -1116,6 +1116,7 @@ def run_cases(
     workers: int = 1,
     timeout: float | None = None,
     cluster: str | None = None,
+    progress: bool | None = None,
 ) -> list[RunResult]:
     """Run each system in its own fresh worker process (multiprocessing "spawn"), or, with
     ``cluster`` ("local" or a Dask scheduler address), as tasks on a Dask cluster
@@ -1131,11 +1132,17 @@ def run_cases(
     Ctrl-C, SIGTERM or SIGHUP to this process stop the sweep: each running worker is sent
     SIGTERM, ends its case as "interrupted" and writes it; the cases not started are
     "interrupted" too. A worker also gets SIGTERM when this process dies (Linux).
+
+    ``progress``: a bar on stderr counting the finished cases and, at the end, the cases not
+    done named (:class:`orchestrator.distributed.CaseProgress`; None: on a terminal).
     """
     if cluster is not None:
         from .distributed import run_cases_dask
 
-        return run_cases_dask(systems, result_dirs, cluster=cluster, workers=workers, timeout=timeout)
+        return run_cases_dask(systems, result_dirs, cluster=cluster, workers=workers, timeout=timeout,
+                              progress=progress)
+    from .distributed import CaseProgress
+
     systems = list(systems)
     dirs = list(result_dirs) if result_dirs is not None else [None] * len(systems)
     if len(dirs) != len(systems):
@@ -1176,6 +1183,7 @@ def run_cases(
                          [msg], 0.0, {"status": "interrupted", "message": msg})
 
     stopping = False
+    bar = CaseProgress(CaseProgress.names_of(dirs), progress)
     old_handlers = {}
     if threading.current_thread() is threading.main_thread():
         for sig in STOP_SIGNALS:
@@ -1195,11 +1203,13 @@ def run_cases(
                 # a finished worker has sent its result (or died): the pipe is readable
                 if parent.poll(0.05) or not proc.is_alive():
                     finish(i, proc, parent)
+                    bar.update(i, results[i])
                 elif timeout is not None and _time.monotonic() - started > timeout:
                     proc.kill()
                     proc.join()
                     results[i] = failed(i, f"case {i}: timed out after {timeout:g} s")
                     parent.close()
+                    bar.update(i, results[i])
                 else:
                     still.append((i, proc, parent, started))
             running = still
@@ -1229,4 +1239,5 @@ def run_cases(
         for i, proc, parent, _ in running:
             proc.kill()
             proc.join()
+        bar.close(results)
     return [r for r in results]  # type: ignore[misc]

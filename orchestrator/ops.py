@@ -537,16 +537,17 @@ def write_outputs(result_dir: Path, res: dict, summary: dict) -> list[Path]:
 
 
 def run_operations(ops: Operations, result_dir: Path, workers: int = 1, cluster: str | None = None,
-                   fmu_resolver=None, timeout: float | None = None):
+                   fmu_resolver=None, timeout: float | None = None, progress: bool | None = None):
     """Simulate each distinct flight once (``result_dir/flights/<label>``), sum, write the
-    outputs; returns (summary dict, printed text, {label: RunResult})."""
+    outputs; returns (summary dict, printed text, {label: RunResult}).  ``progress``: the bar
+    of finished flights (:class:`orchestrator.distributed.CaseProgress`; None: on a terminal)."""
     from .master import run_cases
 
     flights, of_procedure = flight_systems(ops, fmu_resolver)
     labels = list(flights)
     dirs = [Path(result_dir) / "flights" / label for label in labels]
     results = run_cases([flights[k] for k in labels], dirs, workers=workers, timeout=timeout,
-                        cluster=cluster)
+                        cluster=cluster, progress=progress)
     runs = dict(zip(labels, results))
     flight_dirs = {k: (d if r.status == "done" else None) for k, d, r in zip(labels, dirs, results)}
     res = combine_operations(ops, flight_dirs, of_procedure)
