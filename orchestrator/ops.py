@@ -45,7 +45,16 @@ END period (day 07-19 h, evening 19-23 h, night 23-07 h)::
 
 Each distinct flight (scenario, track, ``set`` edits and runway elevation) is simulated once
 (``flights/<label>/`` in the result folder; through :func:`orchestrator.master.run_cases`,
-local processes or a Dask cluster), and its runway-frame SEL grid serves every procedure and
+local processes or a Dask cluster, with a bar counting the finished flights) to its completed
+footprint, as ``enoise run`` flies the scenario: the noise FMU's ``footprint_complete`` output
+is one of the flight's stop conditions (added to ``stop_when`` when the scenario lacks it; no
+sound still to come changes LA,max or SEL by more than its ``sel_tolerance``, 0.1 dB, above
+its ``lowest_level``, :mod:`enoise.noise.footprint_completion`).  ``lowest_level`` is lowered
+where the flight's movements need it, to the SEL whose share of the lowest contour metric is
+the lowest contour level, ``L_low = min(CONTOUR_LEVELS) - 10 lg(N_eq / 86400 s)`` with N_eq
+the largest of the day-evening-night weighted movements of Lden, DNL and Lnight
+(:func:`completion_level`); a flight that ends before its footprint is complete (another stop
+condition, its stop time) is named in the notes.  Its runway-frame SEL grid serves every procedure and
 sub-track that flies it: the common-grid nodes are placed in each runway's frame (WGS84 via
 PROJ, :class:`enoise.track.RunwayFrame`), a sub-track displaced by d is the flight's grid
 shifted by d to the right (:mod:`enoise.ops.resample`, which states the error), and the
@@ -283,9 +292,74 @@ def _edited(system, edits: dict, where: str):
         dataclasses.replace(c, parameters=comps[c.name]) for c in system.components))
 
 
+def weighted_movements(procedures) -> float:
+    """N_eq: the largest of the movements of ``procedures`` weighted as Lden, DNL and Lnight
+    weight them against 86400 s (:mod:`enoise.ops.energy`: day 1, evening 10^0.5 (Lden) or
+    0.75 + 10 x 0.25 (DNL), night 10; Lnight's 28800 s as 3 per night movement)."""
+    from enoise.noise.metrics import DNL_NIGHT_PENALTY_DB, EVENING_IN_DNL_NIGHT, PERIOD_PENALTY_DB
+
+    d = sum(p.day for p in procedures)
+    e = sum(p.evening for p in procedures)
+    n = sum(p.night for p in procedures)
+    pen = {k: 10.0 ** (v / 10.0) for k, v in PERIOD_PENALTY_DB.items()}
+    dnl_night = 10.0 ** (DNL_NIGHT_PENALTY_DB / 10.0)
+    lden = pen["day"] * d + pen["evening"] * e + pen["night"] * n
+    dnl = d + (1.0 - EVENING_IN_DNL_NIGHT) * e + dnl_night * (EVENING_IN_DNL_NIGHT * e + n)
+    return max(lden, dnl, 3.0 * n)
+
+
+def completion_level(procedures) -> float:
+    """The SEL [dB(A)] whose share of a cumulative metric is the lowest contour level:
+    ``min(CONTOUR_LEVELS) - 10 lg(N_eq / 86400 s)`` (:func:`weighted_movements`); below it a
+    flight's exposure cannot lift any contour."""
+    from enoise.noise.metrics import DAY_SECONDS
+
+    return min(CONTOUR_LEVELS) - 10.0 * math.log10(weighted_movements(procedures) / DAY_SECONDS)
+
+
+def _completion_outputs(system) -> dict:
+    """{instance: its FMU's lowest_level start value [dB] or None} of each component whose
+    FMU has the Boolean output ``footprint_complete``."""
+    from fmpy import read_model_description
+
+    found = {}
+    for c in system.components:
+        try:
+            md = read_model_description(str(c.fmu), validate=False)
+        except Exception:  # noqa: BLE001 - an unreadable FMU is reported by the run itself
+            continue
+        by_name = {v.name: v for v in md.modelVariables}
+        v = by_name.get("footprint_complete")
+        if v is not None and v.type == "Boolean" and v.causality == "output":
+            low = by_name.get("lowest_level")
+            found[c.name] = float(low.start) if low is not None and low.start is not None else None
+    return found
+
+
+def _to_completion(system, procedures):
+    """The system with each ``footprint_complete`` output among its stop conditions and the
+    completion test's ``lowest_level`` at most :func:`completion_level` of ``procedures``."""
+    from .system import stop_conditions
+
+    noise = _completion_outputs(system)
+    stops = list(stop_conditions(system.settings))
+    stops += [f"{name}.footprint_complete" for name in noise if f"{name}.footprint_complete" not in stops]
+    level = completion_level(procedures)
+    comps = []
+    for c in system.components:
+        if c.name in noise:
+            current = c.parameters.get("lowest_level", noise[c.name])
+            if current is None or level < float(current):
+                c = dataclasses.replace(c, parameters={**c.parameters, "lowest_level": level})
+        comps.append(c)
+    return dataclasses.replace(system, components=tuple(comps), settings=dataclasses.replace(
+        system.settings, stop_when=", ".join(stops) if stops else None))
+
+
 def flight_systems(ops: Operations, fmu_resolver=None) -> tuple[dict, dict]:
     """({flight label: System}, {procedure name: flight label}): each distinct flight
-    (scenario, track, set edits, runway elevation) once."""
+    (scenario, track, set edits, runway elevation) once, flown to its completed footprint
+    (module docstring, :func:`_to_completion`)."""
     from .scenario import default_fmu_resolver, load_scenario_file
     from .system import Component
 
@@ -325,6 +399,9 @@ def flight_systems(ops: Operations, fmu_resolver=None) -> tuple[dict, dict]:
             keys[key] = label
             flights[label] = system
         of_procedure[proc.name] = keys[key]
+    for label in flights:
+        flights[label] = _to_completion(
+            flights[label], [p for p in ops.procedures if of_procedure[p.name] == label])
     return flights, of_procedure
 
 
@@ -376,7 +453,7 @@ def combine_operations(ops: Operations, flight_dirs: dict, of_procedure: dict) -
     frames = {name: _frame(rw, ops.airfield) for name, rw in ops.runways.items()}
     in_frame = {name: f.from_wgs84(lon, lat) for name, f in frames.items()}
     obs_in_frame = {name: f.from_wgs84(np.array(obs_lon), np.array(obs_lat)) for name, f in frames.items()}
-    grids, notes = {}, []
+    grids, notes, ends = {}, [], {}
     for label, d in flight_dirs.items():
         p = Path(d) / "noise.npz" if d is not None else None
         if p is None or not p.is_file():
@@ -384,6 +461,14 @@ def combine_operations(ops: Operations, flight_dirs: dict, of_procedure: dict) -
             continue
         with np.load(p) as z:
             grids[label] = (z["x"].copy(), z["y"].copy(), z["SEL"].copy())
+            meta = json.loads(str(z["metadata"])) if "metadata" in z.files else {}
+        ends[label] = {"footprint_complete": bool(meta.get("footprint_complete", False)),
+                       "completion_time_s": meta.get("footprint_completion_time_s"),
+                       "lowest_level_dB": meta.get("lowest_level_dB")}
+        if not ends[label]["footprint_complete"]:
+            notes.append(f"flight {label}: its run ended before its noise footprint was complete: "
+                         "its SEL grid lacks the exposure still to come (fly it longer: "
+                         "flight.level_duration, simulation stop)")
     covered = np.ones(E.shape, dtype=bool)
     grid_parts, obs_parts, per_proc = [], [], {}
     for proc in ops.procedures:
@@ -411,7 +496,8 @@ def combine_operations(ops: Operations, flight_dirs: dict, of_procedure: dict) -
     obs_levels = exposure(obs_parts).levels() if obs_parts else {}
     return {"east": east, "north": north, "longitude": lon, "latitude": lat, "covered": covered,
             "levels": levels, "obs_names": obs_names, "obs_lon": obs_lon, "obs_lat": obs_lat,
-            "obs_levels": obs_levels, "per_procedure": per_proc, "notes": notes, "reference": ref}
+            "obs_levels": obs_levels, "per_procedure": per_proc, "notes": notes, "reference": ref,
+            "flight_ends": ends}
 
 
 def _contours(res: dict) -> list[dict]:
@@ -469,6 +555,7 @@ def summary_table(ops: Operations, res: dict, flights: dict, of_procedure: dict,
     return {"operations": ops.name, "file": str(ops.path), "movements": movements,
             "total_movements": sum(m["total"] for m in movements),
             "flights": {label: flight_status.get(label, "not run") for label in flights},
+            "flight_ends": res.get("flight_ends", {}),
             "contours": _contours(res), "observers": observers,
             "covered_fraction": float(res["covered"].mean()), "notes": res["notes"]}
 
@@ -480,6 +567,11 @@ def format_summary(summary: dict) -> str:
     for m in summary["movements"]:
         lines.append(f"{m['procedure']:14s} {m['runway']:>6s} {m['day']:5g} {m['evening']:5g} {m['night']:5g} "
                      f"{m['dispersion_sigma_m']:6g} {m['subtracks']:4d}")
+    for label, end in summary.get("flight_ends", {}).items():
+        lines.append(f"flight {label}: " + (
+            f"footprint complete at t = {end['completion_time_s']:.1f} s (above "
+            f"{end['lowest_level_dB']:.1f} dB(A))" if end["footprint_complete"] and
+            end["completion_time_s"] is not None else "footprint NOT complete at its end"))
     lines.append("contour areas [km2] (* cut by the grid edge: lower bound)")
     lines.append(f"{'level':>7s} " + " ".join(f"{m:>9s}" for m in ("Lden", "DNL", "Lnight")))
     by = {(c["metric"], c["level_dB"]): c for c in summary["contours"]}
