@@ -18,7 +18,10 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -26,7 +29,6 @@ import pytest
 from orchestrator.ops import completion_level, flight_systems, load_operations
 
 from ..conftest import ROOT
-from .test_cli import enoise
 
 GRID = {"noise.grid_spacing": 1000.0, "noise.grid_x_min": -2000.0, "noise.grid_x_max": 12000.0,
         "noise.grid_y_min": -4000.0, "noise.grid_y_max": 4000.0}
@@ -98,22 +100,33 @@ def test_flights_stop_on_footprint_completion_with_the_level_the_movements_need(
     assert abs(completion_level(evening) - (45.0 - 10.0 * math.log10(325.0 / 86400.0))) < 1e-9
 
 
+def _start(*args, cwd):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT)] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
+    return subprocess.Popen([sys.executable, "-m", "orchestrator.cli", *map(str, args)], cwd=cwd, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.slow
 def test_ops_flight_sel_equals_enoise_run_flown_to_completion(tmp_path):
-    """One flight of an ops run against `enoise run` of takeoff.toml with the same grid: the
-    SEL grids agree within 0.1 dB (the completion tolerance) on every node; a flight ended by
-    the procedure (10 s level, flight.finished) differs by more above 65 dB(A) and is named."""
+    """One flight of an ops run against `enoise run` of takeoff.toml with the same grid (run at
+    the same time, 3 processes; some 2 min on 2 free cores): the SEL grids agree within
+    0.1 dB (the completion tolerance) on every node; a flight ended by the procedure (10 s
+    level, what the ops example did before) differs by more above 65 dB(A) and is named;
+    the flights' bar counts 2/2."""
     short = {**GRID, "flight.level_duration": 10.0}
     _ops_file(tmp_path, _procedure("full", GRID, day=1) + _procedure("short", short, day=1))
-    r = enoise("ops", "day.toml", "--workers", "2", cwd=tmp_path, timeout=1500)
-    assert r.returncode == 0, r.stdout + r.stderr
     text = (ROOT / "scenarios" / "takeoff.toml").read_text()
     for key, value in GRID.items():
         name = key.split(".", 1)[1]
         text, n = re.subn(rf"^{name} = .*$", f"{name} = {value}", text, flags=re.M)
         assert n == 1, name
     (tmp_path / "takeoff.toml").write_text(text)
-    run = enoise("run", "takeoff.toml", "--no-report", "--result-dir", "single", cwd=tmp_path, timeout=1500)
-    assert run.returncode == 0, run.stdout + run.stderr
+    procs = [_start("ops", "day.toml", "--workers", "2", "--progress", cwd=tmp_path),
+             _start("run", "takeoff.toml", "--no-report", "--result-dir", "single", cwd=tmp_path)]
+    (out, err), (run_out, run_err) = [p.communicate(timeout=3600) for p in procs]
+    assert procs[0].returncode == 0, out + err
+    assert procs[1].returncode == 0, run_out + run_err
+    assert "2/2" in err
 
     def grid(folder):
         with np.load(folder / "noise.npz") as z:
@@ -135,4 +148,4 @@ def test_ops_flight_sel_equals_enoise_run_flown_to_completion(tmp_path):
     assert summary["flight_ends"]["short"]["footprint_complete"] is False
     assert any(n.startswith("flight short: its run ended before its noise footprint was complete")
                for n in summary["notes"])
-    assert "flight full: footprint complete at t = " in r.stdout
+    assert "flight full: footprint complete at t = " in out
