@@ -54,8 +54,8 @@ where the flight's movements need it, to the SEL whose share of the lowest conto
 the lowest contour level, ``L_low = min(CONTOUR_LEVELS) - 10 lg(N_eq / 86400 s)`` with N_eq
 the largest of the day-evening-night weighted movements of Lden, DNL and Lnight
 (:func:`completion_level`); a flight that ends before its footprint is complete (another stop
-condition, its stop time) is named in the notes.  Its runway-frame SEL grid serves every procedure and
-sub-track that flies it: the common-grid nodes are placed in each runway's frame (WGS84 via
+condition, its stop time, a track's last sample) is named in the notes.  Its runway-frame SEL
+grid serves every procedure and sub-track that flies it: the common-grid nodes are placed in each runway's frame (WGS84 via
 PROJ, :class:`enoise.track.RunwayFrame`), a sub-track displaced by d is the flight's grid
 shifted by d to the right (:mod:`enoise.ops.resample`, which states the error), and the
 period energies are summed (:mod:`enoise.ops.energy`) into Lden, DNL, Lnight (and Lday,
