@@ -55,8 +55,8 @@ the lowest contour level, ``L_low = min(CONTOUR_LEVELS) - 10 lg(N_eq / 86400 s)`
 the largest of the day-evening-night weighted movements of Lden, DNL and Lnight
 (:func:`completion_level`); a flight that ends before its footprint is complete (another stop
 condition, its stop time, a track's last sample) is named in the notes.  Its runway-frame SEL
-grid serves every procedure and sub-track that flies it: the common-grid nodes are placed in each runway's frame (WGS84 via
-PROJ, :class:`enoise.track.RunwayFrame`), a sub-track displaced by d is the flight's grid
+grid serves every procedure and sub-track that flies it: the common-grid nodes are placed in
+each runway's frame (WGS84 via PROJ, :class:`enoise.track.RunwayFrame`), a sub-track displaced by d is the flight's grid
 shifted by d to the right (:mod:`enoise.ops.resample`, which states the error), and the
 period energies are summed (:mod:`enoise.ops.energy`) into Lden, DNL, Lnight (and Lday,
 Levening) on the common grid and at the observers.  Written: ``ops.npz`` (grids, east, north,
