@@ -58,8 +58,8 @@ condition, its stop time, a track's last sample) is named in the notes.  Its run
 grid serves every procedure and sub-track that flies it: the common-grid nodes are placed in
 each runway's frame (WGS84 via PROJ, :class:`enoise.track.RunwayFrame`), a sub-track
 displaced by d is the flight's grid shifted by d to the right (:mod:`enoise.ops.resample`,
-which states the error), and the period energies are summed (:mod:`enoise.ops.energy`) into Lden, DNL, Lnight (and Lday,
-Levening) on the common grid and at the observers.  Written: ``ops.npz`` (grids, east, north,
+which states the error), and the period energies are summed (:mod:`enoise.ops.energy`) into
+Lden, DNL, Lnight (and Lday, Levening) on the common grid and at the observers.  Written: ``ops.npz`` (grids, east, north,
 longitude, latitude, ``covered``), ``ops_contours.csv``, ``ops_contours.geojson`` (RFC 7946,
 via :func:`enoise.post.geojson.contour_features`), ``ops_summary.json`` / ``ops_summary.csv``
 (movements, flights, contour areas, observer levels and each procedure's contribution).
