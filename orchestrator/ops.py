@@ -44,27 +44,27 @@ END period (day 07-19 h, evening 19-23 h, night 23-07 h)::
     longitude_deg = 5.2
 
 Each distinct flight (scenario, track, ``set`` edits and runway elevation) is simulated once
-(``flights/<label>/`` in the result folder; through :func:`orchestrator.master.run_cases`,
-local processes or a Dask cluster, with a bar counting the finished flights) to its completed
+(``flights/<label>/`` in the result folder; through :func:`orchestrator.master.run_cases`, local
+processes or a Dask cluster, with a bar counting the finished flights) to its completed
 footprint, as ``enoise run`` flies the scenario: the noise FMU's ``footprint_complete`` output
 is one of the flight's stop conditions (added to ``stop_when`` when the scenario lacks it; no
-sound still to come changes LA,max or SEL by more than its ``sel_tolerance``, 0.1 dB, above
-its ``lowest_level``, :mod:`enoise.noise.footprint_completion`).  ``lowest_level`` is lowered
-where the flight's movements need it, to the SEL whose share of the lowest contour metric is
-the lowest contour level, ``L_low = min(CONTOUR_LEVELS) - 10 lg(N_eq / 86400 s)`` with N_eq
-the largest of the day-evening-night weighted movements of Lden, DNL and Lnight
+sound still to come changes LA,max or SEL by more than its ``sel_tolerance``, 0.1 dB, above its
+``lowest_level``, :mod:`enoise.noise.footprint_completion`). ``lowest_level`` is lowered where
+the flight's movements need it, to the SEL whose share of the lowest contour metric is the
+lowest contour level, ``L_low = min(CONTOUR_LEVELS) - 10 lg(N_eq / 86400 s)`` with N_eq the
+largest of the day-evening-night weighted movements of Lden, DNL and Lnight
 (:func:`completion_level`); a flight that ends before its footprint is complete (another stop
-condition, its stop time, a track's last sample) is named in the notes.  Its runway-frame SEL
+condition, its stop time, a track's last sample) is named in the notes. Its runway-frame SEL
 grid serves every procedure and sub-track that flies it: the common-grid nodes are placed in
-each runway's frame (WGS84 via PROJ, :class:`enoise.track.RunwayFrame`), a sub-track
-displaced by d is the flight's grid shifted by d to the right (:mod:`enoise.ops.resample`,
-which states the error), and the period energies are summed (:mod:`enoise.ops.energy`) into
-Lden, DNL, Lnight (and Lday, Levening) on the common grid and at the observers.  Written: ``ops.npz`` (grids, east, north,
-longitude, latitude, ``covered``), ``ops_contours.csv``, ``ops_contours.geojson`` (RFC 7946,
-via :func:`enoise.post.geojson.contour_features`), ``ops_summary.json`` / ``ops_summary.csv``
-(movements, flights, contour areas, observer levels and each procedure's contribution).
-Common-grid nodes outside a flight's grid get no sound from it (``covered`` False where any
-contribution was missing): size the flights' grids to cover the common grid.
+each runway's frame (WGS84 via PROJ, :class:`enoise.track.RunwayFrame`), a sub-track displaced
+by d is the flight's grid shifted by d to the right (:mod:`enoise.ops.resample`, which states
+the error), and the period energies are summed (:mod:`enoise.ops.energy`) into Lden, DNL, Lnight
+(and Lday, Levening) on the common grid and at the observers. Written: ``ops.npz`` (grids, east,
+north, longitude, latitude, ``covered``), ``ops_contours.csv``, ``ops_contours.geojson`` (RFC
+7946, via :func:`enoise.post.geojson.contour_features`), ``ops_summary.json`` /
+``ops_summary.csv`` (movements, flights, contour areas, observer levels and each procedure's
+contribution). Common-grid nodes outside a flight's grid get no sound from it (``covered`` False
+where any contribution was missing): size the flights' grids to cover the common grid.
 """
 
 from __future__ import annotations
