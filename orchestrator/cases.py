@@ -80,7 +80,9 @@ class _Workers:
     """The worker processes of :func:`run_cases`: started one per case, ``workers`` at a time,
     each sending its RunResult (or its problems) through a pipe."""
 
-    def __init__(self, systems: list[System], dirs: list, workers: int, timeout: float | None):
+    def __init__(self, systems: list[System], dirs: list, workers: int, timeout: float | None,
+                 bar=None):
+        self.bar = bar
         self.ctx = multiprocessing.get_context("spawn")
         self.systems, self.dirs = systems, dirs
         self.workers, self.timeout = max(1, workers), timeout
@@ -132,14 +134,20 @@ class _Workers:
             # a finished worker has sent its result (or died): the pipe is readable
             if parent.poll(0.05) or not proc.is_alive():
                 self.finish(i, proc, parent)
+                self._count(i)
             elif self.timeout is not None and _time.monotonic() - started > self.timeout:
                 proc.kill()
                 proc.join()
                 self.results[i] = self.failed(i, f"case {i}: timed out after {self.timeout:g} s")
                 parent.close()
+                self._count(i)
             else:
                 still.append((i, proc, parent, started))
         self.running = still
+
+    def _count(self, i: int) -> None:
+        if self.bar is not None:
+            self.bar.update(i, self.results[i])
 
     def stop(self) -> None:
         """Ctrl-C on a terminal reaches the workers too, SIGTERM/SIGHUP to this process do not:
@@ -174,6 +182,7 @@ def run_cases(
     workers: int = 1,
     timeout: float | None = None,
     cluster: str | None = None,
+    progress: bool | None = None,
 ) -> list[RunResult]:
     """Run each system in its own fresh worker process (multiprocessing "spawn"), or, with
     ``cluster`` ("local" or a Dask scheduler address), as tasks on a Dask cluster
@@ -187,16 +196,22 @@ def run_cases(
     Ctrl-C, SIGTERM or SIGHUP to this process stop the sweep: each running worker is sent
     SIGTERM, ends its case as "interrupted" and writes it; the cases not started are
     "interrupted" too. A worker also gets SIGTERM when this process dies (Linux).
+
+    ``progress``: a bar on stderr counting the finished cases and, at the end, the cases not
+    done named (:class:`orchestrator.distributed.CaseProgress`; None: on a terminal).
     """
+    from .distributed import CaseProgress
+
     if cluster is not None:
         from .distributed import run_cases_dask
 
-        return run_cases_dask(systems, result_dirs, cluster=cluster, workers=workers, timeout=timeout)
+        return run_cases_dask(systems, result_dirs, cluster=cluster, workers=workers, timeout=timeout,
+                              progress=progress)
     systems = list(systems)
     dirs = list(result_dirs) if result_dirs is not None else [None] * len(systems)
     if len(dirs) != len(systems):
         raise ValueError(f"{len(systems)} systems but {len(dirs)} result folders")
-    pool = _Workers(systems, dirs, workers, timeout)
+    pool = _Workers(systems, dirs, workers, timeout, CaseProgress(CaseProgress.names_of(dirs), progress))
     old_handlers = {}
     if threading.current_thread() is threading.main_thread():
         for sig in STOP_SIGNALS:
@@ -212,4 +227,5 @@ def run_cases(
         for sig, old in old_handlers.items():
             signal.signal(sig, old)
         pool.kill_all()
+        pool.bar.close(pool.results)
     return list(pool.results)  # type: ignore[arg-type]
