@@ -70,7 +70,6 @@ where any contribution was missing): size the flights' grids to cover the common
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 import tomllib
