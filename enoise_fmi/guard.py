@@ -48,6 +48,22 @@ What pythonfmu 0.7 does with a slave's Python code (read from its C++ wrapper
   the current parameters and inputs with its messages held back, and a failure there (inputs a
   master has not set yet) keeps the previous values.
 
+- takes its start values from its own ``modelDescription.xml`` (the ``start`` of every
+  parameter and input, FMI 2.0 or 3.0 layout) right after the subclass's ``__init__``, so an
+  FMU whose model description was rewritten with other start values (the FMUs inside an
+  exported SSP carry the scenario's parameters and the inputs' initial values there) starts
+  from them in any master, including one that applies no ParameterBinding and cannot set a
+  String (fmpy's ``simulate_ssp``). An FMU built by ``orchestrator.build`` has the subclass's
+  own defaults there, so for it this changes nothing;
+- adds the fixed Boolean parameter :data:`ZERO_INPUTS_PARAMETER` (default false). When true,
+  and at the *first* fmi2DoStep every input the master set after fmi2ExitInitializationMode
+  is exactly zero (0.0, 0, false) while at least one of them was not zero at
+  fmi2ExitInitializationMode, the FMU takes these inputs as not set (fmpy's ``simulate_ssp``
+  0.3 feeds 0.0 into every connector before its first exchange) and steps with the values
+  they had at fmi2ExitInitializationMode, logging a warning that names them. Any other input,
+  and every later step, is checked and used as given: a physically impossible input (0 Pa) is
+  still refused.
+
 Subclasses write ``setup_experiment``, ``enter_initialization_mode``,
 ``exit_initialization_mode``, ``do_step`` and ``terminate`` as for pythonfmu; the class wraps
 them (``__init_subclass__``).
@@ -65,11 +81,19 @@ from pythonfmu.variables import Boolean, Integer, Real, String
 
 from enoise_fmi.ranges import choices_of, ranges_of
 
-__all__ = ["GuardedSlave", "FmuFailure", "escape_log_text", "TIME_TOLERANCE"]
+__all__ = ["GuardedSlave", "FmuFailure", "escape_log_text", "model_description_starts",
+           "TIME_TOLERANCE", "ZERO_INPUTS_PARAMETER"]
 
 #: Relative tolerance on the continuity of communication points (a master that accumulates
 #: t += h drifts by ~1e-16 per step).
 TIME_TOLERANCE = 1e-9
+
+#: Name of the guard's own Boolean parameter (module docstring): zero inputs at the first step
+#: are inputs a master did not set.
+ZERO_INPUTS_PARAMETER = "zero_first_inputs_are_unset"
+_ZERO_INPUTS_DESCRIPTION = ("true: inputs that are all exactly zero at the first fmi2DoStep are "
+                            "taken as not set by the master and keep their values of "
+                            "fmi2ExitInitializationMode (with a warning)")
 
 _HOOKS = ("setup_experiment", "enter_initialization_mode", "exit_initialization_mode",
           "do_step", "terminate")
@@ -85,6 +109,49 @@ def _copied(obj):
     import cloudpickle
 
     return pickle.loads(cloudpickle.dumps(obj, protocol=5))
+
+
+def model_description_starts(text: bytes) -> dict[str, tuple[str, str]]:
+    """name -> (type, start text) of every parameter and input with a start value in a
+    model description (FMI 2.0 ``ScalarVariable/<Type start>`` or FMI 3.0
+    ``<Float64 start>``; type is Real/Integer/Boolean/String, FMI 3.0 types mapped to these)."""
+    from xml.etree import ElementTree as ET
+
+    fmi3 = {"Float64": "Real", "Float32": "Real", "Int32": "Integer", "Int64": "Integer",
+            "Boolean": "Boolean", "String": "String"}
+    root = ET.fromstring(text)
+    out = {}
+    variables = root.find("ModelVariables")
+    for el in (variables if variables is not None else []):
+        if el.get("causality") not in ("parameter", "input"):
+            continue
+        if el.tag == "ScalarVariable":
+            typed = next(iter(el), None)
+            kind = None if typed is None else typed.tag
+            start = None if typed is None else typed.get("start")
+        else:
+            kind = fmi3.get(el.tag)
+            start = el.get("start")
+            if el.tag == "String":
+                child = el.find("Start")
+                start = start if child is None else child.get("value")
+        if kind in ("Real", "Integer", "Boolean", "String") and start is not None:
+            out[el.get("name")] = (kind, start)
+    return out
+
+
+def _start_value(kind: str, text: str):
+    if kind == "Real":
+        return float(text)
+    if kind == "Integer":
+        return int(text)
+    if kind == "Boolean":
+        return text.strip() in ("true", "1")
+    return text
+
+
+def _is_zero(value) -> bool:
+    return value == 0 or value is False
 
 
 class FmuFailure(Exception):
@@ -109,6 +176,12 @@ class GuardedSlave(Fmi2Slave):
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
+        units = cls.__dict__.get("units")
+        if isinstance(units, dict) and ZERO_INPUTS_PARAMETER not in units:
+            cls.units = {**units, ZERO_INPUTS_PARAMETER: ""}
+        init = cls.__dict__.get("__init__")
+        if init is not None and not getattr(init, "_fmi_guarded", False):
+            cls.__init__ = GuardedSlave._wrapped_init(init)
         for name in _HOOKS:
             impl = cls.__dict__.get(name)
             if impl is not None and not getattr(impl, "_fmi_guarded", False):
@@ -122,7 +195,69 @@ class GuardedSlave(Fmi2Slave):
         self._preview_dirty = True
         self._t_next: float | None = None
         self._recent: deque[str] = deque(maxlen=8)
+        self._inputs_at_init: dict[int, object] = {}
+        self._inputs_set: set[int] = set()
+        self._first_step = True
         super().__init__(**kwargs)
+
+    @staticmethod
+    def _wrapped_init(init):
+        """The subclass's ``__init__`` followed, once the outermost one returns, by the
+        registration of the guard's parameter (after every variable of the subclass, so
+        their value references do not move) and the model description's start values."""
+
+        def __init__(self, *args, **kwargs):
+            depth = self.__dict__.get("_init_depth", 0)
+            self.__dict__["_init_depth"] = depth + 1
+            try:
+                init(self, *args, **kwargs)
+            finally:
+                self.__dict__["_init_depth"] = depth
+            if depth == 0:
+                self._finish_init()
+
+        __init__._fmi_guarded = True
+        __init__.__doc__ = init.__doc__
+        return __init__
+
+    def _finish_init(self) -> None:
+        if not hasattr(self, ZERO_INPUTS_PARAMETER):
+            setattr(self, ZERO_INPUTS_PARAMETER, False)
+            self.register_variable(Boolean(ZERO_INPUTS_PARAMETER, causality=Fmi2Causality.parameter,
+                                           variability=Fmi2Variability.fixed,
+                                           description=_ZERO_INPUTS_DESCRIPTION))
+        self._apply_model_description_starts()
+
+    def _apply_model_description_starts(self) -> None:
+        """Set every parameter and input to the start value of the FMU's own model
+        description (``<unzipped FMU>/modelDescription.xml`` next to ``resources/``); nothing
+        when there is none (the build instantiates the class outside an FMU) or it describes
+        another model."""
+        from pathlib import Path
+
+        resources = getattr(self, "resources", None)
+        if not resources or Path(resources).name != "resources":
+            return
+        md = Path(resources).parent / "modelDescription.xml"
+        try:
+            text = md.read_bytes()
+            from xml.etree import ElementTree as ET
+
+            if ET.fromstring(text).get("modelName") != type(self).__name__:
+                return
+            starts = model_description_starts(text)
+        except (OSError, ValueError, SyntaxError):
+            return
+        by_name = {v.name: v for v in self.vars.values()}
+        for name, (kind, start) in starts.items():
+            var = by_name.get(name)
+            if var is None or var.setter is None or type(var).__name__ != kind:
+                continue
+            try:
+                var.setter(_start_value(kind, start))
+            except (TypeError, ValueError) as exc:
+                self._log_error(f"{type(self).__name__}: start value {name} = {start!r} of "
+                                f"modelDescription.xml not applied: {exc}")
 
     # ------------------------------------------------------------------ logging
     def log(self, msg, status: Fmi2Status = Fmi2Status.ok, category=None, debug=None):
@@ -203,6 +338,9 @@ class GuardedSlave(Fmi2Slave):
         except Exception as exc:  # noqa: BLE001
             self._fatal("fmi2ExitInitializationMode", exc)
         self._fmi_state = "stepping"
+        self._inputs_at_init = {vr: var.getter() for vr, var in self.vars.items()
+                                if var.causality == Fmi2Causality.input}
+        self._inputs_set = set()
 
     def _guarded_do_step(self, current_time, step_size):
         if self._fmi_state == "failed":
@@ -224,6 +362,9 @@ class GuardedSlave(Fmi2Slave):
         elif self._t_next is not None and abs(t - self._t_next) > TIME_TOLERANCE * max(1.0, abs(t), abs(self._t_next)):
             problem = (f"current time {t!r} s does not continue the previous step, which ended at "
                        f"{self._t_next!r} s (no gaps, no going back)")
+        if problem is None and self._first_step:
+            self._first_step = False
+            self._restore_unset_inputs()
         if problem is None:
             try:
                 self._check_ranges(Fmi2Causality.input)
@@ -241,6 +382,25 @@ class GuardedSlave(Fmi2Slave):
         if ok:
             self._t_next = t + h
         return ok
+
+    def _restore_unset_inputs(self) -> None:
+        """First step with ZERO_INPUTS_PARAMETER true: inputs set after initialisation that
+        are all zero, not all zero before, are given back their fmi2ExitInitializationMode
+        values (warning logged); see the module docstring."""
+        if not getattr(self, ZERO_INPUTS_PARAMETER, False) or not self._inputs_set:
+            return
+        set_vars = [self.vars[vr] for vr in sorted(self._inputs_set)]
+        if not all(_is_zero(v.getter()) for v in set_vars):
+            return
+        if all(_is_zero(self._inputs_at_init.get(v.value_reference, 0)) for v in set_vars):
+            return
+        for v in set_vars:
+            v.setter(self._inputs_at_init[v.value_reference])
+        names = ", ".join(v.name for v in set_vars)
+        self.log(f"{type(self).__name__} '{self.instance_name}': the master set every input it "
+                 f"set after initialisation to zero before the first step ({names}); with "
+                 f"{ZERO_INPUTS_PARAMETER} = true these are taken as not set: the first step "
+                 "uses their values of fmi2ExitInitializationMode", Fmi2Status.warning)
 
     def _guarded_terminate(self):
         if self._fmi_state not in ("stepping", "failed"):
@@ -297,6 +457,8 @@ class GuardedSlave(Fmi2Slave):
                 self._log_error(f"{type(self).__name__}: fmi2Set{what} {var.name} = {value!r}: {exc}")
                 continue
             self._preview_dirty = True
+            if self._fmi_state == "stepping" and var.causality == Fmi2Causality.input:
+                self._inputs_set.add(vr)
 
     def _set_refusal(self, var) -> str | None:
         """Why ``var`` may not be set in the current state (FMI 2.0 section 4.2.4), or None."""
@@ -341,7 +503,8 @@ class GuardedSlave(Fmi2Slave):
     #: Attributes that are pythonfmu's bookkeeping or the identity of the instance, not state.
     _NOT_STATE = frozenset({"vars", "instance_name", "resources", "visible", "log_queue", "guid",
                             "author", "license", "version", "copyright", "modelName",
-                            "description", "default_experiment", "_recent", "_previewing"})
+                            "description", "default_experiment", "_recent", "_previewing",
+                            "_init_depth"})
 
     def _get_fmu_state(self):
         """fmi2GetFMUstate: a deep copy of every attribute of the instance (registered

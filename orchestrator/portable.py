@@ -8,6 +8,14 @@ condition depends on (its instances and every instance upstream of them through 
 connections; e.g. flight and engine for ``flight.finished``, the noise FMU too for
 ``noise.footprint_complete``) in a worker
 process, so the package's DefaultExperiment can carry it.
+
+A master may also start differently from ours: fmpy 0.3's ``simulate_ssp`` initialises every
+FMU on its inputs' start values, without exchanging anything, and then feeds 0.0 into every
+input at the first step. :func:`initial_inputs` gives the values our master copies into the
+inputs after initialisation; written as the inputs' start values of the FMUs in the package
+(:func:`orchestrator.ssp.write_ssp`, ``input_starts``), they make such a master initialise
+and take its first step as ours does (see :mod:`enoise_fmi.guard`,
+``zero_first_inputs_are_unset``).
 """
 
 from __future__ import annotations
@@ -18,7 +26,7 @@ from enoise.errors import CouplingError
 
 from .system import System, stop_conditions
 
-__all__ = ["stop_condition_closure", "stop_time_for_export"]
+__all__ = ["stop_condition_closure", "stop_time_for_export", "initial_inputs"]
 
 
 def stop_condition_closure(system: System) -> list[str]:
@@ -47,12 +55,8 @@ def stop_time_for_export(system: System, timeout: float = 1800.0) -> float | Non
     if not stop_conditions(system.settings):
         return None
     keep = set(stop_condition_closure(system))
-    components = []
-    for c in system.components:
-        if c.name in keep:
-            params = {k: ("" if k.endswith(OUTPUT_PATH_SUFFIXES) and isinstance(v, str) else v)
-                      for k, v in c.parameters.items()}
-            components.append(dataclasses.replace(c, parameters=params))
+    components = [_without_output_files(c, OUTPUT_PATH_SUFFIXES) for c in system.components
+                  if c.name in keep]
     connections = tuple(c for c in system.connections if c.source in keep and c.target in keep)
     cut = tuple(c for c in system.settings.cut if c.source in keep and c.target in keep)
     outputs = tuple(o for o in system.settings.outputs if o.partition(".")[0] in keep)
@@ -69,3 +73,46 @@ def stop_time_for_export(system: System, timeout: float = 1800.0) -> float | Non
     if "became true" not in result.message and "was true" not in result.message:
         return None
     return float(result.time[-1])
+
+
+def _without_output_files(component, suffixes):
+    params = {k: ("" if k.endswith(suffixes) and isinstance(v, str) else v)
+              for k, v in component.parameters.items()}
+    return dataclasses.replace(component, parameters=params)
+
+
+def initial_inputs(system: System, timeout: float = 1800.0) -> dict[str, dict[str, object]]:
+    """instance -> input -> the value our master sets into that (connected) input after
+    initialisation, before the first step [the input's unit]: the source output's value at
+    the start time of a run of the whole system with the scenario's scheme (one
+    communication step of the slowest FMU, in a worker process, output-file parameters
+    cleared, nothing written). Integer and Boolean inputs get int and bool values.
+
+    Raises :class:`CouplingError` if that run fails.
+    """
+    from fmpy import read_model_description
+
+    from .master import OUTPUT_PATH_SUFFIXES, run_cases
+
+    s = system.settings
+    longest = max((c.step_multiple for c in system.components), default=1)
+    sub = dataclasses.replace(
+        system, components=tuple(_without_output_files(c, OUTPUT_PATH_SUFFIXES) for c in system.components),
+        settings=dataclasses.replace(s, stop=s.start + longest * s.step, stop_when=None, progress=None))
+    result = run_cases([sub], [None], timeout=timeout)[0]
+    if result.status != "done":
+        raise CouplingError(f"the run that finds the initial inputs failed: {result.message}")
+    types = {}
+    for c in system.components:
+        md = read_model_description(str(c.fmu), validate=False)
+        types[c.name] = {v.name: v.type for v in md.modelVariables}
+    out: dict[str, dict[str, object]] = {}
+    for con in system.connections:
+        value = float(result.values[f"{con.source}.{con.source_variable}"][0])
+        kind = types[con.target].get(con.target_variable)
+        if kind == "Integer":
+            value = int(round(value))
+        elif kind == "Boolean":
+            value = value != 0.0
+        out.setdefault(con.target, {})[con.target_variable] = value
+    return out

@@ -4,7 +4,8 @@ An SSP package is a zip archive holding
 
 * ``SystemStructure.ssd`` - components, their connectors, the connections, a parameter binding
   per component, and the default experiment (start and stop time);
-* ``resources/<Name>.fmu`` - the FMUs;
+* ``resources/<Name>.fmu`` - the FMUs (``resources/<instance>/<Name>.fmu`` when instances of
+  one FMU differ in their start values, below);
 * ``resources/<instance>.ssv`` - one ParameterSet per component with its parameter values
   (Real, Integer, Boolean, String), referenced from the component's ``ssd:ParameterBinding``.
 
@@ -12,6 +13,17 @@ References: Modelica Association, *System Structure and Parameterization 1.0* (S
 sections 5 (SSD), 6 (SSV) and the schema files ``SystemStructureDescription.xsd``,
 ``SystemStructureParameterValues.xsd`` and ``SystemStructureCommon.xsd`` (the copies shipped
 with fmpy under ``fmpy/ssp/schema`` are what the tests validate against).
+
+The FMUs built on :class:`enoise_fmi.guard.GuardedSlave` (the physics FMUs; recognised by its
+parameter ``zero_first_inputs_are_unset``) take their start values from their own
+``modelDescription.xml``. Their copies in the package carry the component's parameter values
+as the ``start`` of those parameters (the ParameterBindings stay: the two agree), and, when
+:func:`write_ssp` is given ``input_starts`` (:func:`orchestrator.portable.initial_inputs`: the
+values our master copies into the inputs after initialisation), those as the inputs' start
+values with ``zero_first_inputs_are_unset = true``. A master that applies no ParameterBinding,
+cannot set a String parameter and feeds 0.0 into every input at the first step (fmpy 0.3's
+``simulate_ssp``) then runs the system as ours does. The demonstration FMUs do not read their
+model description; they are copied unchanged.
 
 What SSP 1.0 has no element for (communication step, Gauss-Seidel/Jacobi, step multiples, the
 stop condition, cut connections, extra recorded outputs) is carried in one vendor annotation
@@ -34,6 +46,7 @@ archive's members are checked for size before anything is extracted (:data:`MAX_
 from __future__ import annotations
 
 import dataclasses
+import io
 import math
 import os
 import shutil
@@ -87,11 +100,14 @@ _COMPONENT_FIELDS = {"name", "fmu", "parameters", "step_multiple"}
 # --------------------------------------------------------------------------------------
 
 
-def write_ssp(system: System, path: Path) -> Path:
+def write_ssp(system: System, path: Path,
+              input_starts: dict[str, dict[str, ParameterValue]] | None = None) -> Path:
     """Write ``system`` as an SSP 1.0 package and return its path.
 
-    The FMUs are copied into ``resources/`` (one copy per distinct file), each component's
-    parameters go to ``resources/<instance>.ssv``. The archive is written to a temporary name
+    The FMUs are copied into ``resources/`` (one copy per distinct content; those that read
+    their model description get the start values of the module docstring, ``input_starts``:
+    instance -> input -> value), each component's parameters go to
+    ``resources/<instance>.ssv``. The archive is written to a temporary name
     and renamed, so ``path`` never holds a half-written package, and it is byte-for-byte
     reproducible (fixed member order and time stamps).
 
@@ -105,7 +121,14 @@ def write_ssp(system: System, path: Path) -> Path:
     path = Path(path)
     problems: list[str] = []
     variables = {c.name: _fmu_variables(c, problems) for c in system.components}
-    resources = _resource_names(system.components)
+    for name in sorted(set(input_starts or {}) - {c.name for c in system.components}):
+        problems.append(f"input start values for {name!r}: no component of that name")
+    fmu_data: dict[str, bytes | Path] = {}
+    for c in system.components:
+        if variables[c.name] is not None:
+            fmu_data[c.name] = _exported_fmu(c, variables[c.name], (input_starts or {}).get(c.name, {}),
+                                             problems)
+    resources = _resource_names(system.components, fmu_data)
     ssv_texts: dict[str, bytes] = {}
     for component in system.components:
         vars_ = variables[component.name]
@@ -121,7 +144,7 @@ def write_ssp(system: System, path: Path) -> Path:
     for component in system.components:
         member = resources[component.name]
         if member not in written:
-            members.append((member, Path(component.fmu)))
+            members.append((member, fmu_data[component.name]))
             written.add(member)
         members.append((_ssv_member(component.name), ssv_texts[component.name]))
 
@@ -185,12 +208,22 @@ def _fmu_variables(component: Component, problems: list[str]) -> dict | None:
     return {v.name: v for v in md.modelVariables}
 
 
-def _resource_names(components: tuple[Component, ...]) -> dict[str, str]:
+def _content_key(data: bytes | Path | None, fmu: Path) -> object:
+    if isinstance(data, bytes):
+        import hashlib
+
+        return hashlib.sha256(data).hexdigest()
+    return Path(fmu).resolve()
+
+
+def _resource_names(components: tuple[Component, ...],
+                    data: dict[str, bytes | Path] | None = None) -> dict[str, str]:
     """Zip member of each component's FMU: resources/<file name>, made unique when two
-    different files share a name (then resources/<instance>/<file name>)."""
-    by_name: dict[str, set[Path]] = {}
+    different contents share a name (then resources/<instance>/<file name>)."""
+    data = data or {}
+    by_name: dict[str, set] = {}
     for c in components:
-        by_name.setdefault(Path(c.fmu).name, set()).add(Path(c.fmu).resolve())
+        by_name.setdefault(Path(c.fmu).name, set()).add(_content_key(data.get(c.name), c.fmu))
     out = {}
     for c in components:
         name = Path(c.fmu).name
@@ -199,6 +232,62 @@ def _resource_names(components: tuple[Component, ...]) -> dict[str, str]:
         else:
             out[c.name] = f"resources/{c.name}/{name}"
     return out
+
+
+def _exported_fmu(component: Component, variables: dict, inputs: dict[str, ParameterValue],
+                  problems: list[str]) -> bytes | Path:
+    """The FMU to put in the package: its file unchanged, or, for an FMU that reads its start
+    values from its model description (module docstring), a copy whose model description
+    carries the component's parameters and ``inputs`` as start values."""
+    from enoise_fmi.guard import ZERO_INPUTS_PARAMETER
+
+    fmu = Path(component.fmu)
+    if ZERO_INPUTS_PARAMETER not in variables:
+        if inputs:
+            problems.append(f"component {component.name!r}: its FMU {fmu.name} does not read "
+                            "start values from its model description; input start values "
+                            "cannot be exported")
+        return fmu
+    starts: dict[str, str] = {}
+    values = dict(component.parameters)
+    if inputs:
+        values.setdefault(ZERO_INPUTS_PARAMETER, True)
+    for name, value in inputs.items():
+        var = variables.get(name)
+        if var is None or var.causality != "input":
+            problems.append(f"input start value {component.name}.{name}: its FMU has no input {name!r}")
+            continue
+        values[name] = value
+    for name, value in values.items():
+        var = variables.get(name)
+        if var is None or _check_value(var.type, value):
+            continue  # reported by _parameter_set
+        starts[name] = _format_value(var.type, value)
+    try:
+        with zipfile.ZipFile(fmu) as zf:
+            infos = zf.infolist()
+            md = _with_starts(zf.read("modelDescription.xml"), starts)
+            out = io.BytesIO()
+            with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED) as dst:
+                for info in infos:
+                    dst.writestr(info, md if info.filename == "modelDescription.xml" else zf.read(info))
+    except (OSError, KeyError, zipfile.BadZipFile, ET.ParseError) as exc:
+        problems.append(f"component {component.name!r}: cannot rewrite the start values of {fmu}: {exc}")
+        return fmu
+    return out.getvalue()
+
+
+def _with_starts(md: bytes, starts: dict[str, str]) -> bytes:
+    """FMI 2.0 ``modelDescription.xml`` with the ``start`` of the named variables replaced;
+    every other byte of meaning kept (element order, attributes, whitespace)."""
+    root = ET.fromstring(md)
+    variables = root.find("ModelVariables")
+    for sv in (variables if variables is not None else []):
+        text = starts.get(sv.get("name"))
+        typed = next(iter(sv), None)
+        if text is not None and typed is not None:
+            typed.set("start", text)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
 
 
 def _ssv_member(instance: str) -> str:
