@@ -331,7 +331,7 @@ def cmd_compare(args) -> int:
 
 
 def cmd_export_ssp(args) -> int:
-    from .portable import stop_condition_closure, stop_time_for_export
+    from .portable import initial_inputs, stop_condition_closure, stop_time_for_export
     from .scenario import load_scenario
     from .ssp import write_ssp
 
@@ -345,7 +345,11 @@ def cmd_export_ssp(args) -> int:
                       f"{', '.join(stop_condition_closure(system))} (written as the package's "
                       "DefaultExperiment stopTime)")
                 system = dataclasses.replace(system, settings=dataclasses.replace(system.settings, stop=stop))
-        out = write_ssp(system, Path(args.output))
+        starts = initial_inputs(system) if args.initial_run else None
+        if starts:
+            print(f"initial inputs of {', '.join(sorted(starts))} from a first step of the whole "
+                  "system (written as the inputs' start values of the FMUs in the package)")
+        out = write_ssp(system, Path(args.output), input_starts=starts)
     except ScenarioError as exc:
         _print_problems(f"{path} is invalid", exc.problems)
         return EXIT_BAD_INPUT
@@ -353,7 +357,7 @@ def cmd_export_ssp(args) -> int:
         _print_problems("bad input", [str(exc)])
         return EXIT_BAD_INPUT
     except CouplingError as exc:
-        _print_problems("the run that finds the stop time failed", [str(exc)])
+        _print_problems("the run at export failed", [str(exc)])
         return EXIT_FAILED
     print(out)
     return EXIT_DONE
@@ -559,11 +563,18 @@ def _parser() -> argparse.ArgumentParser:
                            depends on is run first and the time it becomes true is written as the
                            package's DefaultExperiment stopTime, so that masters that ignore the
                            E-NoiSE annotation stop where `enoise run` stops (--no-stop-run: keep
-                           simulation.stop)."""))
+                           simulation.stop). A first step of the whole system gives the values
+                           our master sets into the connected inputs after initialisation; they
+                           are written as the inputs' start values of the FMUs in the package
+                           (with the parameters), so that masters that apply no parameter binding
+                           and feed 0 into every input before the first exchange (fmpy's
+                           simulate_ssp) run it as `enoise run` does (--no-initial-run: skip)."""))
     e.add_argument("scenario", help="scenario .toml")
     e.add_argument("-o", "--output", required=True, help="SSP file to write")
     e.add_argument("--no-stop-run", dest="stop_run", action="store_false",
                    help="do not run the stop condition; the stop time stays simulation.stop")
+    e.add_argument("--no-initial-run", dest="initial_run", action="store_false",
+                   help="do not run the first step; the inputs keep the FMUs' own start values")
     e.set_defaults(func=cmd_export_ssp)
 
     v = sub.add_parser("validate", help="fmpy validation of FMUs", formatter_class=fmt,

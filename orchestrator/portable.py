@@ -83,7 +83,9 @@ def _without_output_files(component, suffixes):
 
 def initial_inputs(system: System, timeout: float = 1800.0) -> dict[str, dict[str, object]]:
     """instance -> input -> the value our master sets into that (connected) input after
-    initialisation, before the first step [the input's unit]: the source output's value at
+    initialisation, before the first step [the input's unit], for the instances whose FMU
+    takes its start values from its model description (:mod:`enoise_fmi.guard`; the others
+    could not carry them): the source output's value at
     the start time of a run of the whole system with the scenario's scheme (one
     communication step of the slowest FMU, in a worker process, output-file parameters
     cleared, nothing written). Integer and Boolean inputs get int and bool values.
@@ -92,8 +94,17 @@ def initial_inputs(system: System, timeout: float = 1800.0) -> dict[str, dict[st
     """
     from fmpy import read_model_description
 
+    from enoise_fmi.guard import ZERO_INPUTS_PARAMETER
+
     from .master import OUTPUT_PATH_SUFFIXES, run_cases
 
+    types = {}
+    for c in system.components:
+        md = read_model_description(str(c.fmu), validate=False)
+        types[c.name] = {v.name: v.type for v in md.modelVariables}
+    if not any(ZERO_INPUTS_PARAMETER in t and c.target == name
+               for name, t in types.items() for c in system.connections):
+        return {}
     s = system.settings
     longest = max((c.step_multiple for c in system.components), default=1)
     sub = dataclasses.replace(
@@ -102,12 +113,10 @@ def initial_inputs(system: System, timeout: float = 1800.0) -> dict[str, dict[st
     result = run_cases([sub], [None], timeout=timeout)[0]
     if result.status != "done":
         raise CouplingError(f"the run that finds the initial inputs failed: {result.message}")
-    types = {}
-    for c in system.components:
-        md = read_model_description(str(c.fmu), validate=False)
-        types[c.name] = {v.name: v.type for v in md.modelVariables}
     out: dict[str, dict[str, object]] = {}
     for con in system.connections:
+        if ZERO_INPUTS_PARAMETER not in types[con.target]:
+            continue
         value = float(result.values[f"{con.source}.{con.source_variable}"][0])
         kind = types[con.target].get(con.target_variable)
         if kind == "Integer":
