@@ -16,7 +16,10 @@ and names that class in ``inner_class``. The facade
 - forwards the FMI 2.0 instance's log messages (already ``%``-escaped) to the FMI 3.0 logger.
 
 So both builds compute with the same code and give the same results. pythonfmu3 0.3 writes
-no units for variables registered like this; the FMI 3.0 model descriptions have none.
+no units for variables registered like this; ``orchestrator.build.build_fmu3`` adds units,
+display units, declared types, min/max and the DefaultExperiment to the model description
+afterwards, from the same tables as the FMI 2.0 build. The FMI 2.0 instance takes its start
+values from this FMI 3.0 model description (:mod:`enoise_fmi.guard` reads both layouts).
 """
 
 from __future__ import annotations

@@ -161,6 +161,34 @@ def _declared_type(name: str, unit: str) -> str | None:
     return entry[0] if entry else None
 
 
+def _simple_type(name: str, unit: str) -> tuple[str, str, str | None] | None:
+    """(type name, quantity, display unit or None) of the shared SimpleType of a Real
+    variable, or None when its unit has none."""
+    type_name = _declared_type(name, unit)
+    if type_name is None:
+        return None
+    if type_name in _SPECIAL_TYPES:
+        quantity, _, shown = _SPECIAL_TYPES[type_name]
+    else:
+        _, quantity, shown = _TYPES_BY_UNIT[unit]
+    return type_name, quantity, shown
+
+
+def _unit_definitions(used: list[str]) -> ET.Element:
+    """``UnitDefinitions`` of the units ``used``: BaseUnit exponents and DisplayUnit (same
+    element layout in FMI 2.0 section 2.2.2 and FMI 3.0 section 2.4.3)."""
+    unit_defs = ET.Element("UnitDefinitions")
+    for u in used:
+        unit_el = ET.SubElement(unit_defs, "Unit", name=u)
+        base = _BASE_UNITS.get(u)
+        if base:
+            ET.SubElement(unit_el, "BaseUnit", base)
+        if u in _DISPLAY_UNITS:
+            shown, factor, offset = _DISPLAY_UNITS[u]
+            ET.SubElement(unit_el, "DisplayUnit", name=shown, factor=repr(factor), offset=repr(offset))
+    return unit_defs
+
+
 def _tree_files(root: Path) -> list[Path]:
     return sorted(
         p for p in root.rglob("*")
@@ -238,15 +266,7 @@ def _postprocess(md_xml: bytes, units: dict[str, str], script: Path) -> bytes:
         root.remove(old)
     used = sorted({units[sv.get("name")] for sv in svs if sv.find("Real") is not None and units[sv.get("name")]})
     if used:
-        unit_defs = ET.Element("UnitDefinitions")
-        for u in used:
-            unit_el = ET.SubElement(unit_defs, "Unit", name=u)
-            base = _BASE_UNITS.get(u)
-            if base:
-                ET.SubElement(unit_el, "BaseUnit", base)
-            if u in _DISPLAY_UNITS:
-                shown, factor, offset = _DISPLAY_UNITS[u]
-                ET.SubElement(unit_el, "DisplayUnit", name=shown, factor=repr(factor), offset=repr(offset))
+        unit_defs = _unit_definitions(used)
         children = list(root)
         pos = max((i for i, c in enumerate(children) if c.tag in ("ModelExchange", "CoSimulation")), default=-1)
         root.insert(pos + 1, unit_defs)
@@ -264,13 +284,10 @@ def _postprocess(md_xml: bytes, units: dict[str, str], script: Path) -> bytes:
         if real is None or not units[sv.get("name")]:
             continue
         unit = units[sv.get("name")]
-        type_name = _declared_type(sv.get("name"), unit)
-        if type_name is None:
+        found = _simple_type(sv.get("name"), unit)
+        if found is None:
             continue
-        if type_name in _SPECIAL_TYPES:
-            quantity, _, shown = _SPECIAL_TYPES[type_name]
-        else:
-            _, quantity, shown = _TYPES_BY_UNIT[unit]
+        type_name, quantity, shown = found
         declared[type_name] = (quantity, unit, shown)
         real.set("declaredType", type_name)
         if shown:
@@ -332,6 +349,70 @@ def _postprocess(md_xml: bytes, units: dict[str, str], script: Path) -> bytes:
         iu_el = ET.SubElement(structure, "InitialUnknowns")
         for index in sorted(initial_unknowns):
             ET.SubElement(iu_el, "Unknown", index=str(index))
+    ET.indent(root)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+
+
+_FMI3_FLOATS = ("Float64", "Float32")
+
+
+def _postprocess3(md_xml: bytes, units: dict[str, str], script: Path) -> bytes:
+    """The FMI 3.0 model description of pythonfmu3 completed like the FMI 2.0 one of
+    :func:`_postprocess`, from the same tables: UnitDefinitions (BaseUnit, DisplayUnit), a
+    ``unit`` on every Float64 variable, TypeDefinitions (``Float64Type``, FMI 3.0 section
+    2.4.4) with ``declaredType``/``displayUnit``, DefaultExperiment, and ``min``/``max`` of
+    parameters and inputs from :mod:`enoise_fmi.ranges`. FMI 3.0 schema order (section 2.4.1):
+    CoSimulation, UnitDefinitions, TypeDefinitions, LogCategories, DefaultExperiment,
+    ModelVariables, ModelStructure. ``units``: the FMI 2.0 slave class's dict; the facade's
+    ``time`` variable is in s. Raises BuildError for a variable without a unit entry."""
+    root = ET.fromstring(md_xml)
+    variables = root.find("ModelVariables")
+    svs = list(variables) if variables is not None else []
+    units = {**units, "time": "s"}
+    missing = [sv.get("name") for sv in svs if sv.get("name") not in units]
+    if missing:
+        raise BuildError(script, [f"FMI 3.0 variable {n!r} has no entry in the class's units dict" for n in missing])
+    for old in root.findall("UnitDefinitions") + root.findall("TypeDefinitions") + root.findall("DefaultExperiment"):
+        root.remove(old)
+    floats = [sv for sv in svs if sv.tag in _FMI3_FLOATS and units[sv.get("name")]]
+    declared: dict[str, tuple[str, str, str | None]] = {}
+    limits = ranges_of(script.stem)
+    for sv in floats:
+        name, unit = sv.get("name"), units[sv.get("name")]
+        sv.set("unit", unit)
+        found = _simple_type(name, unit)
+        if found is not None:
+            type_name, quantity, shown = found
+            declared[type_name] = (quantity, unit, shown)
+            sv.set("declaredType", type_name)
+            if shown:
+                sv.set("displayUnit", shown)
+        if name in limits and sv.get("causality") in ("parameter", "input"):
+            lo, hi = limits[name]
+            sv.set("min", repr(float(lo)))
+            sv.set("max", repr(float(hi)))
+
+    def insert_after(element: ET.Element, tags: tuple[str, ...]) -> None:
+        children = list(root)
+        pos = max((i for i, c in enumerate(children) if c.tag in tags), default=-1)
+        root.insert(pos + 1, element)
+
+    interfaces = ("ModelExchange", "CoSimulation", "ScheduledExecution")
+    used = sorted({units[sv.get("name")] for sv in floats})
+    if used:
+        insert_after(_unit_definitions(used), interfaces)
+    if declared:
+        type_defs = ET.Element("TypeDefinitions")
+        for type_name, (quantity, unit, shown) in sorted(declared.items()):
+            attrs = {"name": type_name, "quantity": quantity, "unit": unit}
+            if shown:
+                attrs["displayUnit"] = shown
+            ET.SubElement(type_defs, "Float64Type", attrs)
+        insert_after(type_defs, interfaces + ("UnitDefinitions",))
+    if script.stem in DEFAULT_EXPERIMENTS:
+        start, stop, step = DEFAULT_EXPERIMENTS[script.stem]
+        exp = ET.Element("DefaultExperiment", startTime=repr(start), stopTime=repr(stop), stepSize=repr(step))
+        insert_after(exp, interfaces + ("UnitDefinitions", "TypeDefinitions", "LogCategories"))
     ET.indent(root)
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
 
@@ -430,7 +511,9 @@ class {name}(Fmi3Slave):
 def build_fmu3(script: Path, out_dir: Path | None = None) -> Path:
     """Build the FMI 3.0 version of ``script`` (a physics FMU script) with pythonfmu3 into
     ``out_dir/fmi3/<Name>.fmu`` (:mod:`enoise_fmi.fmi3`: the same slave class behind an FMI
-    3.0 facade); rebuilt only when the sources changed. Raises :class:`BuildError`."""
+    3.0 facade), its model description completed by :func:`_postprocess3` (units, display
+    units, types, min/max, DefaultExperiment, as the FMI 2.0 build); rebuilt only when the
+    sources changed. Raises :class:`BuildError`."""
     import shutil
 
     from fmpy.validation import validate_fmu
@@ -449,6 +532,7 @@ def build_fmu3(script: Path, out_dir: Path | None = None) -> Path:
         digest = source_hash(script)
         if target.is_file() and hash_file.is_file() and hash_file.read_text().strip() == digest:
             return target
+        units, _, _ = _slave_class_info(script)
         with tempfile.TemporaryDirectory(prefix=f".build3-{name}-", dir=out_dir) as tmp:
             work = Path(tmp)
             src = work / "src"
@@ -469,10 +553,14 @@ def build_fmu3(script: Path, out_dir: Path | None = None) -> Path:
             if proc.returncode != 0 or not fmu.is_file():
                 lines = (proc.stderr or proc.stdout or "").strip().splitlines()
                 raise BuildError(script, [f"pythonfmu3 build exited with {proc.returncode}:"] + lines[-15:])
-            problems = validate_fmu(str(fmu))
+            with zipfile.ZipFile(fmu) as z:
+                md = z.read("modelDescription.xml")
+            final = work / f"{name}.post.fmu"
+            _rewrite_zip(fmu, _postprocess3(md, units, script), final)
+            problems = validate_fmu(str(final))
             if problems:
                 raise BuildError(script, [f"fmpy validation: {p}" for p in problems])
-            os.replace(fmu, target)
+            os.replace(final, target)
         write_text_atomic(hash_file, digest + "\n")
     return target
 

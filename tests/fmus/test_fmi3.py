@@ -96,3 +96,58 @@ def test_fmi3_build_gives_the_fmi2_results(built_fmu, fmi3_fmus, tmp_path, name)
     assert len(out["a"]) == CASES[name]["steps"]
     first, last = out["a"][0], out["a"][-1]
     assert first != last   # the case moves
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_fmi3_model_description_is_complete(built_fmu, fmi3_fmus, name):
+    """The FMI 3.0 model description validates against the FMI 3.0 schema shipped with fmpy
+    (fmpy/schema/fmi3/fmi3ModelDescription.xsd) and fmpy's own checks, and carries what the
+    FMI 2.0 one carries, from the same tables: the DefaultExperiment, every variable's unit,
+    declared type and display unit, min/max of parameters and inputs equal to the range table
+    (enoise_fmi.ranges) the FMU enforces, the display units' factors and offsets; the facade's
+    ``time`` is in s. Exact equality (the same numbers written twice)."""
+    import zipfile
+    from pathlib import Path
+
+    import fmpy
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    from lxml import etree
+
+    from enoise_fmi.ranges import ranges_of
+
+    path3 = fmi3_fmus[name]
+    schema = etree.XMLSchema(file=str(Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3ModelDescription.xsd"))
+    with zipfile.ZipFile(path3) as z:
+        doc = etree.fromstring(z.read("modelDescription.xml"))
+    assert schema.validate(doc), schema.error_log
+    assert validate_fmu(str(path3)) == []
+    md2, md3 = read_model_description(str(built_fmu(name))), read_model_description(str(path3))
+    assert md3.fmiVersion == "3.0"
+    e2, e3 = md2.defaultExperiment, md3.defaultExperiment
+    assert (e3.startTime, e3.stopTime, e3.stepSize) == (e2.startTime, e2.stopTime, e2.stepSize)
+
+    def shown(v):
+        return v.displayUnit or getattr(v.declaredType, "displayUnit", None)
+
+    v3 = {v.name: v for v in md3.modelVariables}
+    assert v3["time"].unit == "s" and v3["time"].causality == "independent"
+    limits = ranges_of(name)
+    checked = 0
+    for v in md2.modelVariables:
+        w = v3[v.name]
+        if v.type != "Real":
+            continue
+        assert w.type == "Float64", v.name
+        assert w.unit == v.unit, v.name
+        assert (w.declaredType and w.declaredType.name) == (v.declaredType and v.declaredType.name), v.name
+        assert shown(w) == shown(v), v.name
+        assert (w.min, w.max) == (v.min, v.max), v.name
+        if v.causality in ("parameter", "input"):
+            assert (float(w.min), float(w.max)) == limits[v.name], v.name
+            checked += 1
+    assert checked >= 5
+    units2 = {u.name: {d.name: (d.factor, d.offset) for d in u.displayUnits} for u in md2.unitDefinitions}
+    units3 = {u.name: {d.name: (d.factor, d.offset) for d in u.displayUnits} for u in md3.unitDefinitions}
+    assert {k: v for k, v in units3.items() if k != "s"} == {k: v for k, v in units2.items() if k != "s"}
+    assert units3["m"] == {"ft": (1.0 / 0.3048, 0.0)} and units3["K"] == {"degC": (1.0, -273.15)}
