@@ -152,9 +152,10 @@ def ecos_environment(preload_python: bool = False) -> dict[str, str]:
 # --------------------------------------------------------------------------------------
 
 
-def recorded_variables(system) -> list[tuple[str, str]]:
+def recorded_variables(system, extra: tuple[str, ...] = ()) -> list[tuple[str, str]]:
     """``("instance.variable", FMI type)`` of every connected output and every requested
-    output of ``system`` (an :class:`orchestrator.system.System`), in first-use order."""
+    output of ``system`` (an :class:`orchestrator.system.System`) and of ``extra``, in
+    first-use order."""
     from fmpy import read_model_description
 
     types: dict[str, dict[str, str]] = {}
@@ -166,6 +167,7 @@ def recorded_variables(system) -> list[tuple[str, str]]:
     keys += list(stop_conditions(system.settings))
     if system.settings.progress:
         keys.append(system.settings.progress)
+    keys += list(extra)
     out, problems = [], []
     for key in dict.fromkeys(keys):
         inst, _, var = key.partition(".")
@@ -230,7 +232,7 @@ def _prepare(ssp_path: Path, workdir: Path):
 
 
 def run_ecos(ssp_path: Path, stop: float, step: float, workdir: Path,
-             timeout: float = 600.0) -> dict[str, np.ndarray]:
+             timeout: float = 600.0, record: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
     """Run the SSP in Ecos (through ecospy, in a child Python process) and return the
     recorded arrays by ``"instance.variable"`` and ``"time"`` [s].
 
@@ -238,7 +240,9 @@ def run_ecos(ssp_path: Path, stop: float, step: float, workdir: Path,
     time is the SSP's and must be 0: Ecos 0.7 keeps its clock at 0 whatever ``init`` gets).
     Ecos runs with ``workdir`` as its working directory: output files named by String
     parameters ``*result_path``/``*output_path`` are written there and may not leave it. ``workdir`` receives the extracted package, the run specification
-    and the result file. The SSP's ParameterSet is applied at ``init``.
+    and the result file. The SSP's ParameterSet is applied at ``init``. ``record``: more
+    ``"instance.variable"`` names to record (e.g. the outputs of a package without our
+    annotation, which names none).
 
     Raises
     ------
@@ -251,7 +255,7 @@ def run_ecos(ssp_path: Path, stop: float, step: float, workdir: Path,
     ssp_path, workdir, system, parameter_set = _prepare(ssp_path, workdir)
     start = system.settings.start
     n_steps = _step_count(start, stop, step)
-    variables = recorded_variables(system)
+    variables = recorded_variables(system, tuple(record))
     stops = stop_conditions(system.settings)
     spec = {
         "ssp": str(ssp_path), "start": start, "step": step, "n_steps": n_steps,
