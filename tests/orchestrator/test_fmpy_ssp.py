@@ -128,6 +128,33 @@ def test_initial_inputs_are_our_post_initialisation_values(takeoff):
     assert starts["engine"]["p_amb"] == pytest.approx(101325.0, rel=1e-12)  # ISA sea level
 
 
+def test_packaged_fmus_carry_parameters_and_initial_inputs(takeoff):
+    """Each FMU in the package passes fmpy validate and its model description's start values
+    are the component's parameters and the initial inputs, the guard's parameter true;
+    the ParameterBindings are still there."""
+    import zipfile
+
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    system, _, _, starts, ssp, _, tmp = takeoff
+    with zipfile.ZipFile(ssp) as zf:
+        ssd = zf.read("SystemStructure.ssd").decode()
+        for c in system.components:
+            member = f"resources/{c.fmu.name}"
+            path = tmp / "members" / c.fmu.name
+            path.parent.mkdir(exist_ok=True)
+            path.write_bytes(zf.read(member))
+            assert validate_fmu(str(path)) == [], member
+            md = {v.name: v for v in read_model_description(str(path)).modelVariables}
+            expected = {**c.parameters, **starts[c.name], "zero_first_inputs_are_unset": True}
+            for name, value in expected.items():
+                text = md[name].start
+                got = {"Real": float, "Integer": int, "String": str}.get(md[name].type, lambda t: t == "true")(text)
+                assert got == value, (c.name, name, text, value)
+            assert f'source="resources/{c.name}.ssv"' in ssd
+
+
 def test_exported_takeoff_runs_in_fmpy_simulate_ssp_and_matches_our_run(takeoff):
     """simulate_ssp on the package (stop 12 s, h = 0.05 s) gives our Jacobi run: 240 rows;
     1e-6 relative on flight and engine, 0.05 dB on the observer levels and the JetNoise grids."""
