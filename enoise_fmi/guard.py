@@ -46,8 +46,7 @@ What pythonfmu 0.7 does with a slave's Python code (read from its C++ wrapper
 - with ``init_preview = True``, computes the outputs in initialisation mode when a master reads
   them (FMI 2.0 ``initial="calculated"``): the subclass's ``exit_initialization_mode`` is run on
   the current parameters and inputs with its messages held back, and a failure there (inputs a
-  master has not set yet) keeps the previous values.
-
+  master has not set yet) keeps the previous values;
 - takes its start values from its own ``modelDescription.xml`` (the ``start`` of every
   parameter and input, FMI 2.0 or 3.0 layout) right after the subclass's ``__init__``, so an
   FMU whose model description was rewritten with other start values (the FMUs inside an

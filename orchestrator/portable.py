@@ -6,8 +6,12 @@ A run of ours ends at the stop time or when a Boolean output (``settings.stop_wh
 finds the time at which our master would stop, by running the part of the system the stop
 condition depends on (its instances and every instance upstream of them through the
 connections; e.g. flight and engine for ``flight.finished``, the noise FMU too for
-``noise.footprint_complete``) in a worker
-process, so the package's DefaultExperiment can carry it.
+``noise.footprint_complete``) in a worker process with the scenario's own scheme (e.g.
+Gauss-Seidel with the noise FMU at step multiple 2), so the package's DefaultExperiment can
+carry it. A master that steps every FMU at one step in Jacobi fashion (Ecos, fmpy) ends at
+that time too, but follows a slightly different trajectory: its own stop condition may turn
+true a step away and its levels differ by the scheme and the noise step (figures in the
+README's section on other tools).
 
 A master may also start differently from ours: fmpy 0.3's ``simulate_ssp`` initialises every
 FMU on its inputs' start values, without exchanging anything, and then feeds 0.0 into every
@@ -85,10 +89,10 @@ def initial_inputs(system: System, timeout: float = 1800.0) -> dict[str, dict[st
     """instance -> input -> the value our master sets into that (connected) input after
     initialisation, before the first step [the input's unit], for the instances whose FMU
     takes its start values from its model description (:mod:`enoise_fmi.guard`; the others
-    could not carry them): the source output's value at
-    the start time of a run of the whole system with the scenario's scheme (one
-    communication step of the slowest FMU, in a worker process, output-file parameters
-    cleared, nothing written). Integer and Boolean inputs get int and bool values.
+    could not carry them): the source output's value at the start time of a run of the
+    whole system with the scenario's scheme (one communication step of the slowest FMU, in a
+    worker process, output-file parameters cleared, nothing written). Integer and Boolean
+    inputs get int and bool values.
 
     Raises :class:`CouplingError` if that run fails.
     """

@@ -131,7 +131,7 @@ def test_initial_inputs_are_our_post_initialisation_values(takeoff):
 def test_packaged_fmus_carry_parameters_and_initial_inputs(takeoff):
     """Each FMU in the package passes fmpy validate and its model description's start values
     are the component's parameters and the initial inputs, the guard's parameter true;
-    the ParameterBindings are still there."""
+    the ParameterBindings are still there; read back and written again: byte-identical."""
     import zipfile
 
     from fmpy import read_model_description
@@ -153,6 +153,12 @@ def test_packaged_fmus_carry_parameters_and_initial_inputs(takeoff):
                 got = {"Real": float, "Integer": int, "String": str}.get(md[name].type, lambda t: t == "true")(text)
                 assert got == value, (c.name, name, text, value)
             assert f'source="resources/{c.name}.ssv"' in ssd
+    # reading the package and writing it again gives the same bytes (the start values in the
+    # packaged model descriptions are rewritten to what they already are)
+    from orchestrator.ssp import read_ssp
+
+    again = write_ssp(read_ssp(ssp, tmp / "read_back"), tmp / "again.ssp")
+    assert again.read_bytes() == ssp.read_bytes()
 
 
 def test_exported_takeoff_runs_in_fmpy_simulate_ssp_and_matches_our_run(takeoff):
