@@ -84,8 +84,8 @@ def test_package_stop_time_reproduces_our_run_without_the_annotation(built_fmu, 
 # Ecos (and fmpy) step every FMU at one step in Jacobi fashion, so they can only meet our run
 # at that stop time up to the scheme's and the noise step's differences. Checked here: Ecos on
 # the package stripped of our annotation ends at our run's last sample (equal sample count),
-# the stop condition turns true in Ecos's run within one communication step of the stop time,
-# the observers' LA,max at the end agree within DB_TOL = 0.05 dB, and their SEL within
+# for flight.finished at t_max (which no scheme moves) the condition turns true in Ecos's run
+# within one communication step of the stop time, the observers' LA,max at the end agree within DB_TOL = 0.05 dB, and their SEL within
 # DB_TOL or, when an observer has heard the aircraft only for a time T, within the share of
 # one noise step m h of that exposure, 10 lg(1 + m h / T) dB (SEL = 10 lg of the A-weighted
 # exposure summed over emission steps: the first and last steps are where a step of 0.1 s
@@ -117,9 +117,10 @@ def _first_true(times: np.ndarray, values: np.ndarray) -> float | None:
     return float(times[hits[0]]) if hits.size else None
 
 
-def _check_exported_stop_time(system, tmp_path, condition: str) -> dict:
+def _check_exported_stop_time(system, tmp_path, condition: str, same_stop_step: bool) -> dict:
     """Export with the stop time of our master's scheme, run ours and Ecos; assert the checks
-    of the section comment and return the figures."""
+    of the section comment (the stop condition's step in Ecos only with ``same_stop_step``)
+    and return the figures."""
     assert system.settings.scheme == "gauss-seidel" and system.component("noise").step_multiple == 2
     h = system.settings.step
     stop = stop_time_for_export(system)
@@ -134,7 +135,8 @@ def _check_exported_stop_time(system, tmp_path, condition: str) -> dict:
                     record=(condition,) + OBSERVER_LEVELS + OBSERVER_LA)
     assert len(ecos["time"]) == len(ours.time) and abs(ecos["time"][-1] - stop) <= 1e-9 * stop
     t_ecos = _first_true(ecos["time"], ecos[condition])
-    assert t_ecos is not None and abs(t_ecos - stop) <= h * (1 + 1e-9), (condition, t_ecos, stop)
+    if same_stop_step:
+        assert t_ecos is not None and abs(t_ecos - stop) <= h * (1 + 1e-9), (condition, t_ecos, stop)
     diffs = {k: abs(float(ecos[k][-1]) - float(ours.values[k][-1])) for k in OBSERVER_LEVELS}
     bounds = {}
     m = system.component("noise").step_multiple
@@ -158,7 +160,7 @@ def test_exported_stop_time_of_the_own_scheme_in_ecos(built_fmu, tmp_path):
     0.05 dB; the SEL beside brake release, heard for 1.7 s only, within 10 lg(1 + 0.1/1.7)."""
     path = _own_scheme_takeoff(tmp_path, {"t_max": "3.0", "grid_spacing": "4000.0"})
     system = load_scenario(path, fmu_resolver=built_fmu)
-    figures = _check_exported_stop_time(system, tmp_path, "flight.finished")
+    figures = _check_exported_stop_time(system, tmp_path, "flight.finished", same_stop_step=True)
     assert figures["stop"] == pytest.approx(3.0, abs=1e-12)
     assert "noise.obs3_LA_max" in figures["heard"]  # the observer beside brake release hears it
     print(figures)
@@ -168,12 +170,14 @@ def test_exported_stop_time_of_the_own_scheme_in_ecos(built_fmu, tmp_path):
 @pytest.mark.slow
 def test_exported_footprint_stop_time_in_ecos(built_fmu, tmp_path):
     """The take-off with its own scheme ending on noise.footprint_complete (a 3 x 3 receiver
-    grid 1 to 3 km behind brake release, complete at about 78 s, long before t_max): the same
-    checks as above at that stop time."""
+    grid 1 to 3 km behind brake release, complete at 77.7 s, long before t_max): Ecos on the
+    stripped package ends at that stop time with our sample count and the observers' levels
+    within the bounds above. Its own footprint_complete is not required to turn true at the
+    same step: it depends on the levels, which the scheme and the noise step change (README)."""
     path = _own_scheme_takeoff(tmp_path, {
         "grid_x_min": "-3000.0", "grid_x_max": "-1000.0", "grid_y_min": "-1000.0",
         "grid_y_max": "1000.0", "grid_spacing": "1000.0", "receiver_lines_y": '"0"'})
     system = load_scenario(path, fmu_resolver=built_fmu)
-    figures = _check_exported_stop_time(system, tmp_path, "noise.footprint_complete")
+    figures = _check_exported_stop_time(system, tmp_path, "noise.footprint_complete", same_stop_step=False)
     assert 30.0 < figures["stop"] < 300.0
     print(figures)
