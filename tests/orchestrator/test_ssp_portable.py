@@ -96,6 +96,11 @@ DB_TOL = 0.05
 OBSERVER_LEVELS = tuple(f"noise.obs{k}_{q}" for k in range(1, 5) for q in ("LA_max", "SEL"))
 OBSERVER_LA = tuple(f"noise.obs{k}_LA" for k in range(1, 5))
 FLOOR = -100.0  # dB, the JetNoise outputs before any sound has arrived
+#: LA,max of a sharply peaked fly-over differs with the noise step: at the fly-over observer
+#: (6.5 km, obs1) our own master gives 0.085 dB less with the noise FMU at 0.1 s than at
+#: 0.05 s (Gauss-Seidel both; Ecos at 0.05 s agrees with the latter to 0.003 dB): its A-level
+#: rises 6 dB within one 0.1 s step at the peak. Bound for a run over the fly-over.
+LA_MAX_NOISE_STEP_TOL = 0.1
 
 
 def _own_scheme_takeoff(tmp_path: Path, edits: dict[str, str]) -> Path:
@@ -117,7 +122,8 @@ def _first_true(times: np.ndarray, values: np.ndarray) -> float | None:
     return float(times[hits[0]]) if hits.size else None
 
 
-def _check_exported_stop_time(system, tmp_path, condition: str, same_stop_step: bool) -> dict:
+def _check_exported_stop_time(system, tmp_path, condition: str, same_stop_step: bool,
+                              la_max_tol: float = DB_TOL) -> dict:
     """Export with the stop time of our master's scheme, run ours and Ecos; assert the checks
     of the section comment (the stop condition's step in Ecos only with ``same_stop_step``)
     and return the figures."""
@@ -144,7 +150,7 @@ def _check_exported_stop_time(system, tmp_path, condition: str, same_stop_step: 
         la = np.asarray(ours.values[f"noise.obs{k}_LA"], dtype=float)
         heard = np.flatnonzero(la > FLOOR)
         exposure = stop - ours.time[heard[0]] if heard.size else 0.0
-        bounds[f"noise.obs{k}_LA_max"] = DB_TOL
+        bounds[f"noise.obs{k}_LA_max"] = la_max_tol
         bounds[f"noise.obs{k}_SEL"] = max(DB_TOL, 10.0 * np.log10(1.0 + m * h / exposure)) if exposure else DB_TOL
     over = {k: (diffs[k], bounds[k]) for k in OBSERVER_LEVELS if diffs[k] > bounds[k]}
     assert not over, over
@@ -172,12 +178,13 @@ def test_exported_footprint_stop_time_in_ecos(built_fmu, tmp_path):
     """The take-off with its own scheme ending on noise.footprint_complete (a 3 x 3 receiver
     grid 1 to 3 km behind brake release, complete at 77.7 s, long before t_max): Ecos on the
     stripped package ends at that stop time with our sample count and the observers' levels
-    within the bounds above. Its own footprint_complete is not required to turn true at the
+    within the bounds above, LA,max within LA_MAX_NOISE_STEP_TOL. Its own footprint_complete is not required to turn true at the
     same step: it depends on the levels, which the scheme and the noise step change (README)."""
     path = _own_scheme_takeoff(tmp_path, {
         "grid_x_min": "-3000.0", "grid_x_max": "-1000.0", "grid_y_min": "-1000.0",
         "grid_y_max": "1000.0", "grid_spacing": "1000.0", "receiver_lines_y": '"0"'})
     system = load_scenario(path, fmu_resolver=built_fmu)
-    figures = _check_exported_stop_time(system, tmp_path, "noise.footprint_complete", same_stop_step=False)
+    figures = _check_exported_stop_time(system, tmp_path, "noise.footprint_complete", same_stop_step=False,
+                                        la_max_tol=LA_MAX_NOISE_STEP_TOL)
     assert 30.0 < figures["stop"] < 300.0
     print(figures)
