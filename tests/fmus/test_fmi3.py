@@ -151,3 +151,61 @@ def test_fmi3_model_description_is_complete(built_fmu, fmi3_fmus, name):
     units3 = {u.name: {d.name: (d.factor, d.offset) for d in u.displayUnits} for u in md3.unitDefinitions}
     assert {k: v for k, v in units3.items() if k != "s"} == {k: v for k, v in units2.items() if k != "s"}
     assert units3["m"] == {"ft": (1.0 / 0.3048, 0.0)} and units3["K"] == {"degC": (1.0, -273.15)}
+
+
+_START_DRIVER = r"""
+import json, sys
+from fmpy import extract, read_model_description
+from fmpy.fmi3 import FMU3Slave
+path, sets = sys.argv[1], json.loads(sys.argv[2])
+md = read_model_description(path)
+var = {v.name: v for v in md.modelVariables}
+f = FMU3Slave(guid=md.instantiationToken, unzipDirectory=extract(path),
+              modelIdentifier=md.coSimulation.modelIdentifier, instanceName="x")
+f.instantiate()
+for name, value in sets.items():
+    if isinstance(value, str):
+        f.setString([var[name].valueReference], [value])
+    else:
+        f.setFloat64([var[name].valueReference], [float(value)])
+f.enterInitializationMode(startTime=0.0)
+f.exitInitializationMode()
+f.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.05)
+names = ["throttle", "p_amb", "thrust", "N2"]
+out = dict(zip(names, f.getFloat64([var[n].valueReference for n in names])))
+out["mode"] = f.getString([var["mode"].valueReference])[0]
+out["mode"] = out["mode"].decode() if isinstance(out["mode"], bytes) else out["mode"]
+f.terminate()
+print(json.dumps(out))
+import os
+os._exit(0)
+"""
+
+
+def test_fmi3_start_values_come_from_its_model_description(fmi3_fmus, tmp_path):
+    """The FMI 3.0 F100Engine with start values rewritten in its model description (Float64
+    ``start``, String ``<Start value>``; FMI 3.0 section 2.4.7) starts from them: the values read
+    back and the outputs after one step equal those of the original FMU given the same values
+    with fmi3Set calls (bit for bit)."""
+    import zipfile
+    from xml.etree import ElementTree as ET
+
+    starts = {"throttle": 0.6, "p_amb": 95461.0, "T_amb": 284.9, "Mach": 0.3, "h": 500.0}
+    src = fmi3_fmus["F100Engine"]
+    dest = tmp_path / "F100Engine.fmu"
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dest, "w", zipfile.ZIP_DEFLATED) as zout:
+        for info in zin.infolist():
+            data = zin.read(info)
+            if info.filename == "modelDescription.xml":
+                root = ET.fromstring(data)
+                for el in root.find("ModelVariables"):
+                    if el.get("name") in starts:
+                        el.set("start", repr(starts[el.get("name")]))
+                    elif el.get("name") == "mode":
+                        el.find("Start").set("value", "thrust")
+                data = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+            zout.writestr(info, data)
+    got = run_child(_START_DRIVER, dest, json.dumps({}), timeout=300)
+    ref = run_child(_START_DRIVER, src, json.dumps({**starts, "mode": "thrust"}), timeout=300)
+    assert got == ref
+    assert got["mode"] == "thrust" and got["throttle"] == 0.6 and got["p_amb"] == 95461.0
