@@ -15,6 +15,7 @@ import zipfile
 
 import pytest
 
+from enoise_fmi.guard import ZERO_INPUTS_PARAMETER
 from enoise_fmi.interfaces import f16_flight, f100_engine, jet_noise, track_replay
 
 TABLES = {"F16Flight": f16_flight, "F100Engine": f100_engine, "JetNoise": jet_noise,
@@ -34,7 +35,8 @@ def test_table_rows_are_the_model_description(built, name):
         root = ET.fromstring(z.read("modelDescription.xml"))
     variables = root.find("ModelVariables").findall("ScalarVariable")
     rows = TABLES[name].variables()
-    assert [v.get("name") for v in variables] == [r.name for r in rows]
+    # the guard layer (enoise_fmi.guard) registers its own parameter after the table's rows
+    assert [v.get("name") for v in variables] == [r.name for r in rows] + [ZERO_INPUTS_PARAMETER]
     for sv, row in zip(variables, rows):
         kind = next(iter(sv)).tag
         assert kind == row.kind, row.name
