@@ -18,15 +18,11 @@ POUND_MASS = 0.45359237
 #: Slug [kg]: 1 lbf s^2/ft (NIST SP 811 B.8: 1.459 390 E+01), from the two exact factors.
 SLUG = POUND_FORCE / FOOT
 #: International knot [m/s]: 1852 m per 3600 s, exact (NIST SP 811 B.8: 5.144 444 E-01).
-#: Used where a value is converted by definition (scenario ``_kt`` keys, FMU display units).
 KNOT = 1852.0 / 3600.0
-#: Knot [m/s] as NIST SP 811 B.8 prints it to six decimals (0.514444; 8.6e-7 below
-#: :data:`KNOT`).  The flight model's KCAS parameters and outputs, the result reports and the
-#: tests use this value, so their figures stay bit-identical to earlier results.
-KT = 0.514444
 
 #: Short names.
 FT = FOOT
+KT = KNOT
 LBF = POUND_FORCE
 LBM = POUND_MASS
 

@@ -46,7 +46,7 @@ def main() -> None:
             "thrust loop F16Flight <-> F100Engine (transient), Gauss-Seidel, step 0.05 s, with the\n"
             f"edits {edits}\n"
             "(the default suite's take-off case \"engine\" of tests/coupled/conftest.py), sampled\n"
-            "at every whole second.  kcas = V_cas / 0.514444; thrust = engine.thrust (installed net).\n"
+            "at every whole second.  kcas = V_cas / (1852/3600 m/s); thrust = engine.thrust (installed net).\n"
             "Produced by:  python -m tests.coupled.make_golden   (tests/coupled/make_golden.py)\n"
             "Checked by:   tests/coupled/test_golden_trajectory.py")
         write_golden(rows, GOLDEN_FILE, header)
