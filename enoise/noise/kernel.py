@@ -691,6 +691,41 @@ def azimuth_weights(cos_phi, node):
     return 0.5 * c * (c + node)
 
 
+def term_table(source_height: float, receiver_height: float, terms: SourceTerms,
+               propagation_table: PropagationTable, far_field_distance: float):
+    """Band sums of every active term x propagation on the (theta, distance) nodes, in ln
+    units (module section "several sources"; float32 matrix product).
+
+    Returns
+    -------
+    table : ndarray float32, shape (n_theta * n_nodes, n_active)
+        Row ``i n_nodes + j`` holds ``ln max(M_t[i, j], floor)`` of node (theta_i, d_j) for the
+        active terms, ``M_t`` the band sum of the term's mean-square pressure at 1 m times
+        10^(L_b(d_j)/10) r1(d_j)^2 / p_ref^2 [-] (spherical spreading divided out).
+    active : list of int
+        Indices of the terms with some power (a silent source, e.g. an ideally expanded
+        jet's shock noise, adds nothing and is skipped); ``[0]`` when every term is silent.
+    """
+    f32 = np.float32
+    n_terms, n_theta, n_bands = terms.power.shape
+    if propagation_table.level.shape[1] != n_bands:
+        raise ModelRangeError("source terms and propagation table have different band counts")
+    n_nodes = propagation_table.level.shape[0]
+    hs = float(source_height)
+    d_nodes = far_field_horizontal_distance(
+        hs, receiver_height, propagation_table.scale * np.sinh(propagation_table.du * np.arange(n_nodes)),
+        float(far_field_distance))
+    r_nodes = np.maximum(np.hypot(d_nodes, hs - receiver_height), R_MIN)
+    prop_power = (np.exp(propagation_table.level.astype(float) * _LN10_10)
+                  * (r_nodes**2 / P_REF**2)[:, None]).astype(f32)             # (n_nodes, nb)
+    floor = f32(10.0 ** (LEVEL_FLOOR_DB / 10.0))
+    active = [t for t in range(n_terms) if np.any(terms.power[t])] or [0]
+    table = np.matmul(prop_power[None, :, :],
+                      np.ascontiguousarray(terms.power[active].transpose(1, 2, 0), dtype=f32))
+    np.maximum(table, floor, out=table)
+    return np.log(table).reshape(n_theta * n_nodes, len(active)), active
+
+
 def grid_source_levels(receiver_x: np.ndarray, receiver_y: np.ndarray, receiver_height: float,
                        source_position, inlet_axis, down_axis, velocity, sound_speed: float,
                        terms: SourceTerms, propagation_table: PropagationTable,
@@ -725,29 +760,13 @@ def grid_source_levels(receiver_x: np.ndarray, receiver_y: np.ndarray, receiver_
     rx = np.asarray(receiver_x, dtype=f32)
     ry = np.asarray(receiver_y, dtype=f32)
     n = rx.shape[0]
-    n_terms, n_theta, n_bands = terms.power.shape
-    if propagation_table.level.shape[1] != n_bands:
-        raise ModelRangeError("source terms and propagation table have different band counts")
+    n_terms, n_theta, _ = terms.power.shape
     n_nodes = propagation_table.level.shape[0]
     r_far = f32(check_far_field_distance(far_field_distance))
     hs = float(source_position[2])
-    d_nodes = far_field_horizontal_distance(
-        hs, receiver_height, propagation_table.scale * np.sinh(propagation_table.du * np.arange(n_nodes)),
-        float(r_far))
-    r_nodes = np.maximum(np.hypot(d_nodes, hs - receiver_height), R_MIN)
-    prop_power = (np.exp(propagation_table.level.astype(float) * _LN10_10)
-                  * (r_nodes**2 / P_REF**2)[:, None]).astype(f32)             # (n_nodes, nb)
+    table, active = term_table(hs, receiver_height, terms,
+                               propagation_table, float(r_far))
     floor = f32(10.0 ** (LEVEL_FLOOR_DB / 10.0))
-    # level [ln units] of every term on the (theta, distance) nodes: row i n_nodes + j holds
-    # the n_terms values of node (theta_i, d_j)
-    # only the terms with some power (a silent source, e.g. an ideally expanded jet's shock
-    # noise, adds nothing and is skipped)
-    active = [t for t in range(n_terms) if np.any(terms.power[t])] or [0]
-    n_active = len(active)
-    table = np.matmul(prop_power[None, :, :],
-                      np.ascontiguousarray(terms.power[active].transpose(1, 2, 0), dtype=f32))
-    np.maximum(table, floor, out=table)
-    table = np.log(table).reshape(n_theta * n_nodes, n_active)
     azimuth_terms = [(i, f32(terms.azimuth[t])) for i, t in enumerate(active)
                      if terms.azimuth[t] is not None]
     # active term -> source sums, and a last column for the total
@@ -823,6 +842,98 @@ def grid_source_levels(receiver_x: np.ndarray, receiver_y: np.ndarray, receiver_
             "grid_source_levels: non-finite level or a source approaching a receiver at or "
             "above the speed of sound")
     return SourceLevels(LA=LA, energy=energy, r1=r1_out, doppler=doppler, near_field=near)
+
+
+# ----------------------------------------------------------------------------------------
+# compiled several-source kernel (numba, enoise.noise.compiled)
+# ----------------------------------------------------------------------------------------
+
+#: Kernel implementations of a noise run: the compiled, fused one (enoise.noise.compiled) and
+#: the numpy reference (grid_source_levels and the metric updates of enoise.noise.metrics).
+KERNELS = ("compiled", "reference")
+
+
+@dataclass(frozen=True)
+class CompiledInputs:
+    """Arguments of :func:`enoise.noise.compiled.source_step` shared by the receivers of one
+    emission step (built by :func:`compiled_inputs`)."""
+
+    geo: np.ndarray
+    table: np.ndarray
+    n_theta: int
+    n_nodes: int
+    term_source: np.ndarray
+    term_node: np.ndarray
+    silent: bool
+    n_sources: int
+    u_last: float
+
+    def args(self) -> tuple:
+        """The leading positional arguments after the receiver coordinates."""
+        return (self.geo, self.table, self.n_theta, self.n_nodes, self.term_source,
+                self.term_node, self.silent, self.n_sources)
+
+
+def compiled_inputs(receiver_height: float, source_position, inlet_axis, down_axis, velocity,
+                    sound_speed: float, terms: SourceTerms, propagation_table: PropagationTable,
+                    far_field_distance: float = R_MIN) -> CompiledInputs:
+    """Tables and geometry scalars of the compiled kernel (arguments as
+    :func:`grid_source_levels`); the (theta, distance) table is :func:`term_table`'s."""
+    from .compiled import NO_AZIMUTH
+
+    r_far = float(np.float32(check_far_field_distance(far_field_distance)))
+    hs = float(source_position[2])
+    table, active = term_table(hs, receiver_height, terms, propagation_table, r_far)
+    n_nodes = propagation_table.level.shape[0]
+    c = float(sound_speed)
+    geo = np.array([float(source_position[0]), float(source_position[1]),
+                    float(receiver_height) - hs, *(float(v) for v in inlet_axis),
+                    *(float(v) for v in down_axis), *(float(v) / c for v in velocity), r_far,
+                    float(terms.theta0), 1.0 / float(terms.dtheta),
+                    1.0 / float(propagation_table.scale), 1.0 / float(propagation_table.du),
+                    R_MIN], dtype=np.float64)
+    node = np.array([NO_AZIMUTH if terms.azimuth[t] is None else float(terms.azimuth[t])
+                     for t in active], dtype=np.float64)
+    return CompiledInputs(geo=geo, table=np.ascontiguousarray(table, dtype=np.float32),
+                          n_theta=int(terms.power.shape[1]), n_nodes=int(n_nodes),
+                          term_source=np.array([terms.source[t] for t in active], dtype=np.int64),
+                          term_node=node, silent=not bool(np.any(terms.power[active[0]])),
+                          n_sources=int(terms.n_sources), u_last=float(n_nodes - 1))
+
+
+def check_compiled_coverage(inputs: CompiledInputs, receiver_x, receiver_y) -> None:
+    """Raise ModelRangeError (as :func:`grid_source_levels`) when a receiver lies beyond the
+    propagation table or the source moves at or above the speed of sound (the compiled
+    kernel clamps instead, so this is checked before any accumulator changes)."""
+    g = inputs.geo
+    if float(np.sqrt(g[9] ** 2 + g[10] ** 2 + g[11] ** 2)) >= 1.0:
+        raise ModelRangeError(
+            "compiled kernel: a source at or above the speed of sound (Doppler factor <= 0)")
+    x = np.asarray(receiver_x, dtype=float)
+    y = np.asarray(receiver_y, dtype=float)
+    if x.size:
+        d = np.sqrt(max((x.min() - g[0]) ** 2, (x.max() - g[0]) ** 2)
+                    + max((y.min() - g[1]) ** 2, (y.max() - g[1]) ** 2))
+        if float(np.arcsinh(d * g[15]) * g[16]) > inputs.u_last:
+            raise ModelRangeError("compiled kernel: a receiver lies beyond the propagation table")
+
+
+def compiled_source_levels(receiver_x, receiver_y, receiver_height: float, source_position,
+                           inlet_axis, down_axis, velocity, sound_speed: float,
+                           terms: SourceTerms, propagation_table: PropagationTable,
+                           far_field_distance: float = R_MIN) -> SourceLevels:
+    """The compiled counterpart of :func:`grid_source_levels` (same arguments but ``block``;
+    float64 results): :func:`enoise.noise.compiled.source_levels`."""
+    from .compiled import source_levels
+
+    inputs = compiled_inputs(receiver_height, source_position, inlet_axis, down_axis, velocity,
+                             sound_speed, terms, propagation_table, far_field_distance)
+    rx = np.ascontiguousarray(receiver_x, dtype=np.float32)
+    ry = np.ascontiguousarray(receiver_y, dtype=np.float32)
+    check_compiled_coverage(inputs, rx, ry)
+    LA, energy, r1, doppler, near = source_levels(rx, ry, *inputs.args(),
+                                                  10.0 ** (LEVEL_FLOOR_DB / 10.0))
+    return SourceLevels(LA=LA, energy=energy, r1=r1, doppler=doppler, near_field=near)
 
 
 def exact_source_levels(receiver_x, receiver_y, receiver_height: float, source_position,

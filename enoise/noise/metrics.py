@@ -67,12 +67,19 @@ class GridMetrics:
     ----------
     n : int
         Number of receivers.
+
+    Attributes
+    ----------
+    rows : ndarray float64, shape (3, n)
+        ``LA_max`` [dB], ``t_LA_max`` [s] and ``exposure`` [s] as rows (the attributes of
+        those names are views of them), for kernels that update all three in place.
     """
 
     def __init__(self, n: int):
-        self.LA_max = np.full(n, LEVEL_FLOOR_DB, dtype=float)
-        self.t_LA_max = np.zeros(n, dtype=float)
-        self.exposure = np.zeros(n, dtype=float)  # int 10^(LA/10) dt_r [s]
+        self.rows = np.zeros((3, n), dtype=float)
+        self.rows[0] = LEVEL_FLOOR_DB
+        self.LA_max, self.t_LA_max = self.rows[0], self.rows[1]
+        self.exposure = self.rows[2]  # int 10^(LA/10) dt_r [s]
         self.steps = 0
 
     def update(self, t_emission: float, dt_emission: float, LA, r1, doppler,
@@ -114,12 +121,20 @@ class EnergyMetrics:
     ----------
     n : int
         Number of receivers.
+    rows : ndarray float64, shape (3, n), optional
+        Storage of ``energy_max``, ``t_LA_max`` and ``exposure`` (views of its rows; e.g. one
+        source's slice ``a[:, k, :]`` of :func:`energy_rows`), initialised here.
     """
 
-    def __init__(self, n: int):
-        self.energy_max = np.full(n, _FLOOR_ENERGY, dtype=float)
-        self.t_LA_max = np.zeros(n, dtype=float)
-        self.exposure = np.zeros(n, dtype=float)  # int p^2/p_ref^2 dt_r [s]
+    def __init__(self, n: int, rows: np.ndarray | None = None):
+        if rows is None:
+            rows = np.empty((3, n), dtype=float)
+        if rows.shape != (3, n) or rows.dtype != np.float64:
+            raise ModelRangeError(f"EnergyMetrics: rows must be float64 of shape (3, {n})")
+        rows[0] = _FLOOR_ENERGY
+        rows[1:] = 0.0
+        self.energy_max, self.t_LA_max = rows[0], rows[1]
+        self.exposure = rows[2]  # int p^2/p_ref^2 dt_r [s]
 
     def update(self, t_emission: float, dt_emission: float, energy, r1, doppler,
                sound_speed: float) -> None:
@@ -140,6 +155,13 @@ class EnergyMetrics:
     def SEL(self) -> np.ndarray:
         """Sound exposure level [dB re (20 uPa)^2 s]."""
         return level_from_energy(self.exposure / SEL_REFERENCE_DURATION)
+
+
+def energy_rows(n_sources: int, n: int) -> tuple[np.ndarray, list[EnergyMetrics]]:
+    """Per-source accumulators sharing one array: (storage float64 (3, n_sources, n), one
+    :class:`EnergyMetrics` per source on ``storage[:, k, :]``)."""
+    storage = np.empty((3, n_sources, n), dtype=float)
+    return storage, [EnergyMetrics(n, storage[:, k, :]) for k in range(n_sources)]
 
 
 def lden(sel, n_day: float, n_evening: float, n_night: float) -> np.ndarray:

@@ -58,9 +58,9 @@ from ..atmosphere import GAMMA, R_AIR
 from ..errors import ModelRangeError
 from . import footprint_completion, metrics
 from .geometry import body_x_axis, body_z_axis, check_source_state, ground_height
-from .kernel import (LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SpectrumFunction,
-                     exact_source_levels, grid_source_levels, tabulate_propagation,
-                     tabulate_source_terms)
+from .kernel import (KERNELS, LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SpectrumFunction,
+                     check_compiled_coverage, compiled_inputs, exact_source_levels,
+                     grid_source_levels, tabulate_propagation, tabulate_source_terms)
 from .receivers import Observers, ReceiverGrid
 from .sources import (SOURCE_NAMES, AirframeState, EngineNoiseState, FanGeometry, parse_sources,
                       source_terms)
@@ -124,7 +124,14 @@ class NoiseParameters:
     n_distance : int
         Distance nodes of the propagation table (>= 64).
     block : int
-        Receivers per kernel block (64..65536).
+        Receivers per kernel block of the reference kernel (64..65536).
+    kernel : {"compiled", "reference"}
+        Grid and receiver-line kernel: "compiled" (default) the fused numba kernel
+        :func:`enoise.noise.compiled.source_step` (levels and accumulator updates in one pass
+        per receiver), "reference" the numpy kernel
+        :func:`enoise.noise.kernel.grid_source_levels` and the updates of
+        :mod:`enoise.noise.metrics`; they agree to well below 1e-3 dB
+        (tests/physics/test_noise_compiled_kernel.py).
     far_field_distance : float
         R [m], 1..1000 (default 30, see FAR_FIELD_DISTANCE): receivers closer than R to
         the source in a step are evaluated at R and flagged near-field.
@@ -161,6 +168,7 @@ class NoiseParameters:
     n_theta: int = 361
     n_distance: int = 256
     block: int = 2048
+    kernel: Literal["compiled", "reference"] = "compiled"
     far_field_distance: float = FAR_FIELD_DISTANCE
     phase_names: tuple[str, ...] = ("ground roll", "rotation", "first climb", "clean-up",
                                     "second climb", "level-off", "level")
@@ -232,6 +240,8 @@ class NoiseParameters:
             problems.append(f"n_distance = {self.n_distance} < 64")
         if not (64 <= self.block <= 65536):
             problems.append(f"block = {self.block} outside 64..65536")
+        if self.kernel not in KERNELS:
+            problems.append(f"kernel = {self.kernel!r} not one of {KERNELS}")
         if problems:
             raise ModelRangeError("; ".join(problems))
 
@@ -355,6 +365,12 @@ class NoiseModel:
             if importlib.util.find_spec("enoise.noise.sae_arp876") is None:
                 raise ModelRangeError("source_method = 'sae_arp876': the SAE ARP876 module "
                                       "enoise.noise.sae_arp876 is not available in this build")
+        if params.kernel == "compiled":
+            try:
+                from . import compiled  # noqa: F401  (numba present and importable)
+            except ImportError as exc:
+                raise ModelRangeError(f"kernel = 'compiled' needs numba ({exc}); use "
+                                      f"kernel = 'reference'") from exc
         self.params = params
         self.f, self.f_nominal = (np.asarray(a, dtype=float)
                                   for a in third_octave_bands(params.f_min, params.f_max))
@@ -379,6 +395,7 @@ class NoiseModel:
         # first step with the names of that step's sources)
         self.source_names: tuple[str, ...] | None = None
         self._source_grid: list[metrics.EnergyMetrics] = []
+        self._source_grid_rows = np.zeros((3, 0, params.grid.count))
         self._source_obs: list[metrics.EnergyMetrics] = []
         self._obs_source_LA: list[np.ndarray] = []
         self._obs_source_spectrum_at_max = None
@@ -515,7 +532,7 @@ class NoiseModel:
         if self.source_names is None:
             n_grid, n_obs = self.params.grid.count, self.params.observers.count
             self.source_names = tuple(names)
-            self._source_grid = [metrics.EnergyMetrics(n_grid) for _ in names]
+            self._source_grid_rows, self._source_grid = metrics.energy_rows(len(names), n_grid)
             self._source_obs = [metrics.EnergyMetrics(n_obs) for _ in names]
             self._obs_source_spectrum_at_max = np.full((len(names), n_obs, self.f.size),
                                                        LEVEL_FLOOR_DB)
@@ -542,34 +559,49 @@ class NoiseModel:
         n_s = len(names)
         table_s = tabulate_source_terms(terms, n_s, self.f.size, p.n_theta)
         table_p = self._propagation_table(source)
-        lv = grid_source_levels(self._grid_x, self._grid_y, hr, position, axis, down, velocity,
-                                self.sound_speed, table_s, table_p, block=p.block,
-                                far_field_distance=p.far_field_distance)
+        fused = None
+        if p.kernel == "compiled":
+            fused = compiled_inputs(hr, position, axis, down, velocity, self.sound_speed,
+                                    table_s, table_p, far_field_distance=p.far_field_distance)
+            # the receiver lines lie inside the grid's rectangle
+            check_compiled_coverage(fused, self._grid_x, self._grid_y)
+            lv = ll = None
+        else:
+            lv = grid_source_levels(self._grid_x, self._grid_y, hr, position, axis, down,
+                                    velocity, self.sound_speed, table_s, table_p,
+                                    block=p.block, far_field_distance=p.far_field_distance)
+            ll = (grid_source_levels(self._line_points[0], self._line_points[1], hr, position,
+                                     axis, down, velocity, self.sound_speed, table_s, table_p,
+                                     block=p.block, far_field_distance=p.far_field_distance)
+                  if p.receiver_lines else None)
         ob = (exact_source_levels(self._obs_x, self._obs_y, hr, position, axis, down, velocity,
                                   terms, n_s, self.propagation,
                                   far_field_distance=p.far_field_distance)
               if p.observers.count else None)
-        ll = (grid_source_levels(self._line_points[0], self._line_points[1], hr, position, axis,
-                                 down, velocity, self.sound_speed, table_s, table_p,
-                                 block=p.block, far_field_distance=p.far_field_distance)
-              if p.receiver_lines else None)
         # everything evaluated without error: now update the accumulators
         self._start_sources(names)
         c = self.sound_speed
-        self.grid_metrics.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
-        for k, acc in enumerate(self._source_grid):
-            acc.update(t, dt, lv.energy[k], lv.r1, lv.doppler, c)
         phase_grid, phase_obs, phase_line = self._phase_accumulators(phase)
-        phase_grid.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
-        if ll is not None:
-            self.line_metrics.update(t, dt, ll.LA, ll.r1, ll.doppler, c)
-            phase_line.update(t, dt, ll.LA, ll.r1, ll.doppler, c)
-        self.near_field |= lv.near_field
+        due = [k for k, t_f in enumerate(p.footprint_times)
+               if k not in self._footprints and t >= t_f - 1e-9]
+        if fused is not None:
+            la_step_max, la_grid = self._accumulate_compiled(fused, t, dt, phase_grid,
+                                                             phase_line, bool(due))
+        else:
+            self.grid_metrics.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
+            for k, acc in enumerate(self._source_grid):
+                acc.update(t, dt, lv.energy[k], lv.r1, lv.doppler, c)
+            phase_grid.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
+            if ll is not None:
+                self.line_metrics.update(t, dt, ll.LA, ll.r1, ll.doppler, c)
+                phase_line.update(t, dt, ll.LA, ll.r1, ll.doppler, c)
+            self.near_field |= lv.near_field
+            la_step_max = float(lv.LA.max()) if lv.LA.size else LEVEL_FLOOR_DB
+            la_grid = lv.LA.astype(float)
         self._source_track.append((source.x, source.y, source.h))
-        self._LA_step_max.append(float(lv.LA.max()) if lv.LA.size else LEVEL_FLOOR_DB)
-        for k, t_f in enumerate(p.footprint_times):
-            if k not in self._footprints and t >= t_f - 1e-9:
-                self._footprints[k] = (float(t), lv.LA.astype(float), source.position)
+        self._LA_step_max.append(la_step_max)
+        for k in due:
+            self._footprints[k] = (float(t), la_grid, source.position)
         if ob is not None:
             phase_obs.update(t, dt, ob.LA, ob.r1, ob.doppler, c)
             self.obs_near_field |= ob.near_field
@@ -591,6 +623,31 @@ class NoiseModel:
             self._obs_band_levels.append(band_levels)
         self._t_emission.append(float(t))
         self._check_completion(t, source, table_s.total_table(), table_p, final_segment)
+
+    def _accumulate_compiled(self, fused, t: float, dt: float, phase_grid, phase_line,
+                             keep_levels: bool):
+        """Grid and receiver-line update of one step with the fused compiled kernel
+        (:func:`enoise.noise.compiled.source_step`): returns (largest grid LA of the step [dB],
+        the grid LA (n,) when ``keep_levels`` else None)."""
+        from .compiled import source_step
+
+        floor = 10.0 ** (LEVEL_FLOOR_DB / 10.0)
+        inv_c = 1.0 / self.sound_speed
+        la_grid = np.empty(self._grid_x.size if keep_levels else 0)
+        stats = source_step(self._grid_x, self._grid_y, *fused.args(), float(t), float(dt),
+                            inv_c, floor, self.grid_metrics.rows, phase_grid.rows,
+                            self._source_grid_rows, self.near_field, la_grid)
+        self.grid_metrics.steps += 1
+        phase_grid.steps += 1
+        if self.params.receiver_lines:
+            n_line = self._line_points[0].size
+            source_step(self._line_points[0], self._line_points[1], *fused.args(), float(t),
+                        float(dt), inv_c, floor, self.line_metrics.rows, phase_line.rows,
+                        np.zeros((3, 0, n_line)), np.zeros(n_line, dtype=bool), np.empty(0))
+            self.line_metrics.steps += 1
+            phase_line.steps += 1
+        la_max = float(stats[0]) if self._grid_x.size else LEVEL_FLOOR_DB
+        return la_max, (la_grid if keep_levels else None)
 
     def _phase_accumulators(self, phase: int):
         """(grid, observer, line) GridMetrics of a phase, created at its first step."""
