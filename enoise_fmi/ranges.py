@@ -137,6 +137,7 @@ PARAMETER_CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
     "JetNoise": {
         "source_method": ("stone", "sae_arp876"),
         "absorption": ("iso9613_1", "sae_arp866a", "none"),
+        "kernel": ("compiled", "reference"),
     },
 }
 

@@ -122,7 +122,7 @@ def _units() -> dict:
     u = {"grid_x_min": "m", "grid_x_max": "m", "grid_y_min": "m", "grid_y_max": "m",
          "grid_spacing": "m", "receiver_height": "m", "flow_resistivity": "Pa.s/m2",
          "T_ground": "K", "p_ground": "Pa", "relative_humidity": "%", "f_min": "Hz",
-         "f_max": "Hz", "result_path": "", "source_method": "", "absorption": "",
+         "f_max": "Hz", "result_path": "", "source_method": "", "absorption": "", "kernel": "",
          "ground": "", "far_field_distance": "m", "n_day": "1", "n_evening": "1", "n_night": "1",
          "phase_names": "", "receiver_lines_y": "", "footprint_times": "", "lowest_level": "dB",
          "sel_tolerance": "dB", "phase": "1", "final_segment": "", "footprint_complete": "",
@@ -223,6 +223,10 @@ class JetNoise(Fmi2Slave):
                                     description="fan source: rotor-stator spacing, % of rotor chord"))
         self.register_variable(Boolean("fan_inlet_guide_vanes", causality=par, variability=fixed,
                                        description="fan source: the fan has inlet guide vanes"))
+        self.kernel = "compiled"
+        self.register_variable(String("kernel", causality=par, variability=fixed,
+                                      description="grid kernel: compiled (numba, default) or "
+                                                  "reference (numpy)"))
         self.register_variable(String("absorption", causality=par, variability=fixed,
                                       description="atmospheric absorption: iso9613_1, sae_arp866a or none"))
         self.register_variable(Boolean("ground", causality=par, variability=fixed,
@@ -296,6 +300,7 @@ class JetNoise(Fmi2Slave):
                                ground=bool(self.ground), n_day=self.n_day,
                                n_evening=self.n_evening, n_night=self.n_night,
                                far_field_distance=self.far_field_distance,
+                               kernel=str(self.kernel),
                                phase_names=tuple(v.strip() for v in str(self.phase_names).split(";")),
                                receiver_lines=_numbers("receiver_lines_y", self.receiver_lines_y),
                                footprint_times=_numbers("footprint_times", self.footprint_times),

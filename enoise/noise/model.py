@@ -57,7 +57,8 @@ import numpy as np
 from ..atmosphere import GAMMA, R_AIR
 from ..errors import ModelRangeError
 from . import footprint_completion, metrics
-from .geometry import body_x_axis, body_z_axis, check_source_state, ground_height
+from .geometry import (body_x_axis, body_z_axis, check_source_state, emission_angle,
+                       ground_height)
 from .kernel import (KERNELS, LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SpectrumFunction,
                      check_compiled_coverage, compiled_inputs, exact_source_levels,
                      grid_source_levels, tabulate_propagation, tabulate_source_terms)
@@ -348,6 +349,31 @@ def build_propagation(params: NoiseParameters, f: np.ndarray) -> Propagation:
                        weighting=np.asarray(a_weighting(f), dtype=float), n_sub=params.n_sub)
 
 
+class _Presampled:
+    """A spectrum function evaluated once at two angle sets (the source table's and the
+    observers', which the exact model computes the same way, :func:`enoise.noise.geometry.
+    emission_angle`): a call with exactly one of them returns those rows, any other angles
+    call the function.  One call of each source method per step instead of two."""
+
+    def __init__(self, fn: SpectrumFunction, theta_a: np.ndarray, theta_b: np.ndarray):
+        self.fn = fn
+        self.theta = (theta_a, theta_b)
+        self.p2 = None
+
+    def __call__(self, theta):
+        theta = np.asarray(theta, dtype=float)
+        for k, ref in enumerate(self.theta):
+            if theta.shape == ref.shape and np.array_equal(theta, ref):
+                if self.p2 is None:
+                    both = np.asarray(self.fn(np.concatenate(self.theta)), dtype=float)
+                    n_a = self.theta[0].size
+                    if both.ndim != 2 or both.shape[0] != n_a + self.theta[1].size:
+                        return self.fn(theta)  # a malformed spectrum: its own call reports it
+                    self.p2 = (both[:n_a], both[n_a:])
+                return self.p2[k]
+        return self.fn(theta)
+
+
 class NoiseModel:
     """Jet noise on a receiver grid and at observers, accumulated over emission steps.
 
@@ -557,6 +583,7 @@ class NoiseModel:
         down = body_z_axis(source.phi, source.theta, source.psi)
         position, velocity = source.position, source.velocity
         n_s = len(names)
+        terms = self._presample(terms, position, axis)
         table_s = tabulate_source_terms(terms, n_s, self.f.size, p.n_theta)
         table_p = self._propagation_table(source)
         fused = None
@@ -623,6 +650,16 @@ class NoiseModel:
             self._obs_band_levels.append(band_levels)
         self._t_emission.append(float(t))
         self._check_completion(t, source, table_s.total_table(), table_p, final_segment)
+
+    def _presample(self, terms, position, axis):
+        """The terms with each spectrum function evaluated once, at the source table's
+        emission angles and the observers' together (:class:`_Presampled`)."""
+        p = self.params
+        theta_table = np.linspace(0.0, np.pi, p.n_theta)   # as tabulate_source_terms
+        theta_obs = (emission_angle(position, axis, self._obs_x, self._obs_y,
+                                    np.full_like(self._obs_x, p.receiver_height))[0]
+                     if p.observers.count else np.zeros(0))
+        return [(s, c, _Presampled(fn, theta_table, theta_obs)) for s, c, fn in terms]
 
     def _accumulate_compiled(self, fused, t: float, dt: float, phase_grid, phase_line,
                              keep_levels: bool):
