@@ -17,8 +17,18 @@
    If the engine run fails, the flight FMU alone (thrust_source = table) gives the
    trajectory and the constant benchmark jet is used; the output says which.
 
-Run:  cd /work/main && /work/venv/bin/python benchmarks/bench_noise.py [--repeats N]
-      [--coupled scenarios/takeoff.toml]
+3. All five sources (``--sources``, default on): the several-source kernel with its metric
+   updates, compiled (enoise.noise.compiled.source_step, 1 and 2 threads) against the numpy
+   reference (kernel.grid_source_levels + metrics updates), on the take-off scenario's grid at
+   100 m (51 681 receivers) and 50 m (205 761), in million receiver x band evaluations per
+   second; and NoiseModel.step in ms per step for jet mixing only and all five sources with
+   kernel = "compiled" and "reference" (interleaved repeats, medians); the load average is
+   printed with the figures.
+4. The compile cache (``--compile-cache``): wall time of a fresh process's first call of the
+   compiled kernel with an empty cache folder (compilation) and with the cache filled (load).
+
+Run:  python benchmarks/bench_noise.py [--repeats N] [--coupled scenarios/takeoff.toml]
+      [--no-sources] [--no-takeoff] [--compile-cache]
 """
 
 from __future__ import annotations
@@ -244,6 +254,161 @@ def takeoff_coupled(scenario: Path, repeats: int) -> bool:
     return True
 
 
+ENGINE_STATE = dict(fan_mass_flow=91.77, fan_stage_temperature_rise=42.82,
+                    fan_tip_relative_Mach=1.556, fan_tip_tangential_Mach=1.492,
+                    fan_design_tip_relative_Mach=1.58, fan_shaft_speed=1073.7,
+                    combustor_mass_flow=44.22, combustor_T_in=798.7, combustor_T_out=1677.3,
+                    combustor_pressure=2.186e6, turbine_design_temperature_drop=665.2,
+                    nozzle_design_Mach=1.21, jet_fully_expanded_Mach=1.21)
+ALL_SOURCES = "jet_mixing, jet_shock, fan, core, airframe"
+
+
+def _load() -> str:
+    import os
+
+    return "load average %.2f %.2f %.2f" % os.getloadavg()
+
+
+def _interleaved(fns: dict, repeats: int) -> dict:
+    """Median wall time [s] of each function, the functions called in turn ``repeats`` times."""
+    times = {k: [] for k in fns}
+    for _ in range(repeats):
+        for k, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            times[k].append(time.perf_counter() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}
+
+
+def sources_kernel(repeats: int) -> None:
+    """Figures of item 3 of the module docstring."""
+    import numba
+
+    from enoise.noise import compiled, metrics
+    from enoise.noise.geometry import body_z_axis
+    from enoise.noise.sources import AirframeState, EngineNoiseState, source_terms
+
+    engine, airframe = EngineNoiseState(**ENGINE_STATE), AirframeState(flap=0.35, gear=1.0)
+    src = SourceState(x=3000.0, y=0.0, h=300.0, vx=150.0, vy=0.0, vh=10.0, phi=0.05,
+                      theta=0.12, psi=0.0, Mach=0.44, p_amb=99000.0, T_amb=286.0)
+    threads = numba.get_num_threads()
+    print(f"all five sources (jet shock silent: fully expanded jet, as in the take-offs), "
+          f"{_load()}, numba {numba.__version__} threading layer "
+          f"{numba.config.THREADING_LAYER}, {threads} threads:")
+    for spacing in (100.0, 50.0):
+        grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, spacing)
+        params = NoiseParameters(grid=grid, sources=ALL_SOURCES)
+        model = NoiseModel(params)
+        terms = source_terms(params.sources, model.f, src, JET, engine, airframe)
+        st = kernel.tabulate_source_terms(terms, 5, model.f.size, params.n_theta)
+        pt = model._propagation_table(src)
+        ax = body_x_axis(src.phi, src.theta, src.psi)
+        az = body_z_axis(src.phi, src.theta, src.psi)
+        gx, gy = model._grid_x, model._grid_y
+        n = gx.size
+        n_eval = n * model.f.size
+        inputs = kernel.compiled_inputs(1.2, src.position, ax, az, src.velocity,
+                                        model.sound_speed, st, pt, params.far_field_distance)
+        total, phase = metrics.GridMetrics(n), metrics.GridMetrics(n)
+        rows, per_source = metrics.energy_rows(5, n)
+        near = np.zeros(n, dtype=bool)
+        c = model.sound_speed
+
+        def fused():
+            compiled.source_step(gx, gy, *inputs.args(), 1.0, 0.1, 1.0 / c, 1e-10, total.rows,
+                                 phase.rows, rows, near, np.empty(0))
+
+        def reference():
+            lv = kernel.grid_source_levels(gx, gy, 1.2, src.position, ax, az, src.velocity, c,
+                                           st, pt, block=params.block,
+                                           far_field_distance=params.far_field_distance)
+            total.update(1.0, 0.1, lv.LA, lv.r1, lv.doppler, c)
+            phase.update(1.0, 0.1, lv.LA, lv.r1, lv.doppler, c)
+            for k, acc in enumerate(per_source):
+                acc.update(1.0, 0.1, lv.energy[k], lv.r1, lv.doppler, c)
+
+        def fused_1():
+            numba.set_num_threads(1)
+            try:
+                fused()
+            finally:
+                numba.set_num_threads(threads)
+
+        fused()
+        med = _interleaved({"reference": reference, "compiled 1 thread": fused_1,
+                            f"compiled {threads} threads": fused}, repeats)
+        print(f"  {grid.nx} x {grid.ny} = {n} receivers ({spacing:g} m) x {model.f.size} bands, "
+              f"{len(inputs.term_source)} active terms, kernel + metric updates (total, phase, "
+              f"5 sources), median of {repeats}:")
+        for k, v in med.items():
+            print(f"    {k:20s}: {v * 1e3:7.1f} ms -> {n_eval / v / 1e6:7.1f} million "
+                  f"evaluations/s ({med['reference'] / v:4.2f}x reference)")
+        steps = {}
+        for kern in ("reference", "compiled"):
+            for sources in ("jet_mixing", ALL_SOURCES):
+                m = NoiseModel(NoiseParameters(grid=grid, sources=sources, kernel=kern,
+                                               observers=OBSERVERS, receiver_lines=(1000.0,)))
+                counter = iter(range(10**9))
+
+                def step(m=m, counter=counter):
+                    k = next(counter)
+                    m.step(0.1 * k, 0.1, SourceState(**{**src.__dict__, "h": src.h + 1e-2 * k}),
+                           JET, engine=engine, airframe=airframe)
+                step()
+                steps[(kern, sources)] = step
+        med = _interleaved(steps, repeats)
+        print(f"  NoiseModel.step (source and propagation tables, kernel, metrics, 8 exact "
+              f"observers, 1 receiver line), ms per step, median of {repeats}:")
+        for kern in ("reference", "compiled"):
+            jet, allsrc = med[(kern, "jet_mixing")], med[(kern, ALL_SOURCES)]
+            print(f"    kernel = {kern:9s}: jet mixing only {jet * 1e3:7.1f}, all five sources "
+                  f"{allsrc * 1e3:7.1f} (all/jet {allsrc / jet:4.2f}, +{(allsrc - jet) * 1e3:.1f} ms)")
+
+
+_CACHE_CHILD = """
+import time
+t0 = time.perf_counter()
+import numpy as np
+from enoise.noise import compiled, metrics
+n = 1000
+x = np.linspace(0.0, 1000.0, n, dtype=np.float32)
+table = np.zeros((4, 1), dtype=np.float32)
+geo = np.array([0, 0, -100.0, 1, 0, 0, 0, 0, -1, 0.3, 0, 0, 30, 0, 1 / np.pi, 0.02, 1, 1.0])
+t1 = time.perf_counter()
+compiled.source_step(x, x, geo, table, 2, 2, np.zeros(1, np.int64), np.full(1, 2.0), False, 1,
+                     0.0, 0.1, 1 / 340.0, 1e-10, metrics.GridMetrics(n).rows,
+                     metrics.GridMetrics(n).rows, np.zeros((3, 1, n)), np.zeros(n, bool),
+                     np.empty(0))
+print(t1 - t0, time.perf_counter() - t1)
+"""
+
+
+def compile_cache() -> None:
+    """Figures of item 4 of the module docstring."""
+    import os
+    import subprocess
+    import tempfile
+
+    root = Path(__file__).resolve().parents[1]
+    with tempfile.TemporaryDirectory(prefix="bench-numba-cache-") as tmp:
+        env = {**os.environ, "NUMBA_CACHE_DIR": tmp, "PYTHONPATH": str(root)}
+        rows = []
+        for label in ("empty cache (compile)", "cache filled (load)", "cache filled (load)"):
+            t0 = time.perf_counter()
+            r = subprocess.run([sys.executable, "-c", _CACHE_CHILD], env=env, cwd=tmp,
+                               capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            if r.returncode:
+                print(f"compile-cache child failed: {r.stderr[-500:]}")
+                return
+            imp, call = (float(v) for v in r.stdout.split())
+            rows.append((label, wall, imp, call))
+    print(f"compile cache of enoise.noise.compiled ({_load()}):")
+    for label, wall, imp, call in rows:
+        print(f"  {label:22s}: first source_step call {call:6.2f} s (import numpy + numba + "
+              f"module {imp:5.2f} s; process {wall:5.2f} s)")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=7, help="repeats of the one-step timings")
@@ -251,9 +416,20 @@ def main(argv=None) -> int:
     ap.add_argument("--coupled", type=Path, default=None, metavar="SCENARIO",
                     help="also replay a coupled take-off of this scenario (e.g. "
                          "scenarios/takeoff.toml) through the noise loop")
+    ap.add_argument("--no-sources", action="store_true", help="skip the all-sources figures")
+    ap.add_argument("--no-takeoff", action="store_true", help="skip the synthetic take-off loop")
+    ap.add_argument("--no-one-step", action="store_true", help="skip the jet-only one-step figures")
+    ap.add_argument("--compile-cache", action="store_true",
+                    help="also time compilation and cache load of the compiled kernel")
     args = ap.parse_args(argv)
-    one_step(args.repeats)
-    takeoff(args.takeoff_repeats)
+    if not args.no_one_step:
+        one_step(args.repeats)
+    if not args.no_sources:
+        sources_kernel(args.repeats)
+    if args.compile_cache:
+        compile_cache()
+    if not args.no_takeoff:
+        takeoff(args.takeoff_repeats)
     if args.coupled is not None:
         takeoff_coupled(args.coupled, args.takeoff_repeats)
     return 0
