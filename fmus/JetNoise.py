@@ -16,7 +16,9 @@ core, airframe) selects the sources summed on the same propagation (enoise.noise
 jet_shock, fan and core take the engine's noise-state inputs (fan, combustor, nozzle design
 Mach, fully expanded Mach), airframe the flight's ``flap`` and ``gear``; the result keeps each
 source's LA_max and SEL beside the total.  An unknown source name is refused at
-initialisation with the allowed names.
+initialisation with the allowed names.  The parameter ``kernel`` chooses the grid kernel:
+``compiled`` (default, enoise.noise.compiled) or ``reference`` (the numpy kernel); another value
+is refused at initialisation naming the two.
 Bad parameters are refused at initialisation (fmi2Fatal) and bad inputs at the step
 (fmi2Discard, enoise_fmi.guard), each after logging the reason; soft validity limits of
 the source methods are logged as warnings once per limit (the first time, with the value),
