@@ -11,7 +11,10 @@ Prints:
 3. the real-time factor (simulated time / wall time of the run) and the figures of the
    take-off (end time, steps);
 4. with ``--sources N``: instead, the simulate() wall time with jet mixing only and with all
-   five noise sources (jet mixing, jet shock, fan, core, airframe), N runs each and the medians.
+   five noise sources (jet mixing, jet shock, fan, core, airframe), N runs each alternating,
+   the medians and their ratio (target <= 1.15), with the noise and flight + engine
+   fmi2DoStep totals and the load average of each run; ``--kernel`` sets the noise kernel
+   (compiled, reference) of those runs.
 
 Run:  cd /work/main && /work/venv/bin/python benchmarks/bench_takeoff.py [--scenario F]
       [--grid-spacing M] [--no-cli] [--no-cold-build] [--sources N]
@@ -69,7 +72,7 @@ def _install_step_timers(totals: dict[str, float], counts: dict[str, int]) -> No
 
 
 def split_run(scenario: Path, result_dir: Path, grid_spacing: float | None,
-              sources: str | None = None):
+              sources: str | None = None, kernel: str | None = None):
     import dataclasses
 
     from orchestrator.master import simulate
@@ -86,6 +89,8 @@ def split_run(scenario: Path, result_dir: Path, grid_spacing: float | None,
         override["grid_spacing"] = grid_spacing
     if sources is not None:
         override["sources"] = sources
+    if kernel is not None:
+        override["kernel"] = kernel
     if override:
         comps = tuple(dataclasses.replace(c, parameters={**c.parameters, **override})
                       if c.name == "noise" else c for c in system.components)
@@ -110,16 +115,26 @@ def cold_build() -> float:
 JET_ONLY, ALL_SOURCES = "jet_mixing", "jet_mixing, jet_shock, fan, core, airframe"
 
 
-def one_run(scenario: Path, grid_spacing: float | None, sources: str) -> dict:
+def one_run(scenario: Path, grid_spacing: float | None, sources: str,
+            kernel: str | None = None) -> dict:
     """One in-process run with the given sources: simulate() wall time [s], noise fmi2DoStep
     time per step [ms], status."""
+    import os
+
+    load0 = os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="bench-sources-") as tmp:
-        _, res, meta, totals, counts = split_run(scenario, Path(tmp), grid_spacing, sources)
+        _, res, meta, totals, counts = split_run(scenario, Path(tmp), grid_spacing, sources,
+                                                 kernel)
+    other = sum(v for k, v in totals.items() if k != "noise")
     return {"wall_s": meta["wall_time_s"], "status": res.status,
-            "noise_ms": 1e3 * totals.get("noise", 0.0) / max(counts.get("noise", 1), 1)}
+            "noise_ms": 1e3 * totals.get("noise", 0.0) / max(counts.get("noise", 1), 1),
+            "noise_s": totals.get("noise", 0.0), "other_fmus_s": other,
+            "noise_steps": counts.get("noise", 0),
+            "load": [round(load0, 2), round(os.getloadavg()[0], 2)]}
 
 
-def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int) -> int:
+def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int,
+                       kernel: str | None = None) -> int:
     """simulate() wall time of the scenario with jet mixing only and with all five sources,
     ``repeats`` runs each, alternating, each in its own process (pythonfmu FMUs are not loaded
     twice in one process), and the medians; returns 0 if every run is done."""
@@ -134,6 +149,8 @@ def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int)
                    "--one-run", sources]
             if grid_spacing is not None:
                 cmd += ["--grid-spacing", str(grid_spacing)]
+            if kernel is not None:
+                cmd += ["--kernel", kernel]
             p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
             lines = p.stdout.strip().splitlines()
             try:
@@ -145,8 +162,13 @@ def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int)
             ok &= out["status"] == "done"
             walls[sources].append(out["wall_s"])
             noise_ms[sources].append(out["noise_ms"])
+            extra = ""
+            if "load" in out:
+                extra = (f", noise total {out['noise_s']:.1f} s in {out['noise_steps']} steps, "
+                         f"flight + engine fmi2DoStep {out['other_fmus_s']:.1f} s, load average "
+                         f"{out['load'][0]:.1f} at start, {out['load'][1]:.1f} at end")
             print(f"  run {r + 1}: sources = {sources!r}: simulate() {out['wall_s']:.2f} s, "
-                  f"noise {out['noise_ms']:.2f} ms/step, status {out['status']}", flush=True)
+                  f"noise {out['noise_ms']:.2f} ms/step, status {out['status']}{extra}", flush=True)
     if not (walls[JET_ONLY] and walls[ALL_SOURCES]):
         return 1
     med = {k: statistics.median(v) for k, v in walls.items()}
@@ -154,7 +176,8 @@ def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int)
     print(f"median of {repeats}: jet mixing only {med[JET_ONLY]:.2f} s "
           f"(noise {med_noise[JET_ONLY]:.2f} ms/step); all five sources {med[ALL_SOURCES]:.2f} s "
           f"(noise {med_noise[ALL_SOURCES]:.2f} ms/step): all/jet-only = "
-          f"{med[ALL_SOURCES] / med[JET_ONLY]:.3f} ({100 * (med[ALL_SOURCES] / med[JET_ONLY] - 1):+.1f} %)")
+          f"{med[ALL_SOURCES] / med[JET_ONLY]:.3f} ({100 * (med[ALL_SOURCES] / med[JET_ONLY] - 1):+.1f} %; "
+          f"target <= 1.15)")
     return 0 if ok else 1
 
 
@@ -167,15 +190,17 @@ def main(argv=None) -> int:
     ap.add_argument("--no-cold-build", action="store_true", help="skip the cold build")
     ap.add_argument("--sources", type=int, default=0, metavar="N",
                     help="only compare jet mixing alone with all five noise sources: N runs each, medians")
+    ap.add_argument("--kernel", default=None, choices=("compiled", "reference"),
+                    help="noise kernel of the --sources runs (default: the scenario's)")
     ap.add_argument("--one-run", default=None, metavar="SOURCES", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     scenario = Path(a.scenario)
     if a.one_run is not None:
-        out = one_run(scenario, a.grid_spacing, a.one_run)
+        out = one_run(scenario, a.grid_spacing, a.one_run, a.kernel)
         print(json.dumps(out))
         return 0 if out["status"] == "done" else 1
     if a.sources:
-        return sources_comparison(scenario, a.grid_spacing, a.sources)
+        return sources_comparison(scenario, a.grid_spacing, a.sources, a.kernel)
     with tempfile.TemporaryDirectory(prefix="bench-takeoff-") as tmp:
         tmp = Path(tmp)
         if not a.no_cli:

@@ -53,6 +53,7 @@ data; flap deflection above 60 deg.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -95,8 +96,10 @@ class AirframeGeometry:
     aerodynamically_clean: bool = False
 
 
+@functools.lru_cache(maxsize=1)
 def f16_geometry() -> AirframeGeometry:
-    """F-16 geometry from enoise/data/f16/f16_airframe_noise_geometry.csv (sources in its header)."""
+    """F-16 geometry from enoise/data/f16/f16_airframe_noise_geometry.csv (sources in its header);
+    read once per process (the result is immutable)."""
     from importlib.resources import files
 
     text = (files("enoise") / "data" / "f16" / "f16_airframe_noise_geometry.csv").read_text()
