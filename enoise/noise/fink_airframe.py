@@ -202,14 +202,28 @@ def fink_airframe_spectrum(f, theta, geometry: AirframeGeometry, flight_mach, T_
     Fink 1977 (FAA-RD-77-85); Zorumski 1982, NASA TM-83199 part 2, sec. 8.8, eqs. 1, 5, 7, 8,
     10-29.
     """
-    f, theta, m0, t0, p0, flap, g, phi = _check(f, theta, geometry, flight_mach, T_amb, p_amb,
-                                                 flap_deflection, gear, phi)
+    return fink_airframe_spectra(f, theta, geometry, flight_mach, T_amb, p_amb,
+                                 flap_deflection, gear, (phi,), components=components)[0]
+
+
+def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_amb, p_amb,
+                          flap_deflection=0.0, gear=0.0, phis=(0.0,), *,
+                          components=COMPONENTS) -> list[np.ndarray]:
+    """:func:`fink_airframe_spectrum` at several azimuths ``phis`` [rad] (one array per azimuth,
+    the same values as separate calls): the azimuth-independent band shapes are computed once.
+    """
+    checked = [_check(f, theta, geometry, flight_mach, T_amb, p_amb, flap_deflection, gear, phi)
+               for phi in phis]
+    if not checked:
+        return []
+    f, theta, m0, t0, p0, flap, g, _ = checked[0]
+    phis = [c[-1] for c in checked]
     unknown = [c for c in components if c not in COMPONENTS]
     if unknown or not components:
         raise ModelRangeError(f"{SOURCE}: components {tuple(components)!r}; allowed: {COMPONENTS}")
-    out = np.zeros((theta.size, f.size))
+    outs = [np.zeros((theta.size, f.size)) for _ in phis]
     if m0 == 0.0:
-        return out
+        return outs
     c0 = math.sqrt(GAMMA * R_AIR * t0)
     rho0 = p0 / (R_AIR * t0)
     bw = geometry.wing_span
@@ -218,24 +232,30 @@ def fink_airframe_spectrum(f, theta, geometry: AirframeGeometry, flight_mach, T_
     scale = (rho0 * c0 * c0) ** 2 * bw**2 / (4.0 * np.pi) * doppler[:, None] ** -4
     k_te = K_CLEAN if geometry.aerodynamically_clean else K_CONVENTIONAL
     cos_half2 = np.cos(0.5 * theta) ** 2
-    surfaces = (("wing", geometry.wing_area, geometry.wing_span, math.cos(phi) ** 2, geometry.delta_wing),
+    surfaces = (("wing", geometry.wing_area, geometry.wing_span, lambda phi: math.cos(phi) ** 2,
+                 geometry.delta_wing),
                 ("horizontal_tail", geometry.horizontal_tail_area, geometry.horizontal_tail_span,
-                 math.cos(phi) ** 2, False),
+                 lambda phi: math.cos(phi) ** 2, False),
                 ("vertical_tail", geometry.vertical_tail_area, geometry.vertical_tail_span,
-                 math.sin(phi) ** 2, geometry.delta_wing))
+                 lambda phi: math.sin(phi) ** 2, geometry.delta_wing))
     for name, area, span, azimuth, delta in surfaces:
         if name not in components:
             continue
         d_star = trailing_edge_thickness(area, span, m0, t0, p0)  # delta/b_x
         power = k_te * m0**5 * d_star * (span / bw) ** 2
         S = f_e * d_star * span / (m0 * c0)
-        out += scale * power * (4.0 * azimuth * cos_half2)[:, None] * _trailing_edge(S, delta)
+        shape = _trailing_edge(S, delta)
+        for out, phi in zip(outs, phis):
+            out += scale * power * (4.0 * azimuth(phi) * cos_half2)[:, None] * shape
     if "flaps" in components and flap > 0.0:
         k = 2.787e-4 if geometry.flap_slots < 3 else 3.509e-4
         power = k * m0**6 * geometry.flap_area / bw**2 * math.sin(flap) ** 2
-        D = 3.0 * (math.sin(flap) * np.cos(theta) + math.cos(flap) * np.sin(theta) * math.cos(phi)) ** 2
         S = f_e * geometry.flap_area / (m0 * geometry.flap_span * c0)
-        out += scale * power * D[:, None] * flap_spectrum(S, geometry.flap_slots)
+        shape = flap_spectrum(S, geometry.flap_slots)
+        for out, phi in zip(outs, phis):
+            D = 3.0 * (math.sin(flap) * np.cos(theta)
+                       + math.cos(flap) * np.sin(theta) * math.cos(phi)) ** 2
+            out += scale * power * D[:, None] * shape
     gears = (("main_gear", geometry.main_gear_count, geometry.main_gear_wheels,
               geometry.main_gear_tire_diameter, geometry.main_gear_strut_length),
              ("nose_gear", geometry.nose_gear_count, geometry.nose_gear_wheels,
@@ -249,10 +269,11 @@ def fink_airframe_spectrum(f, theta, geometry: AirframeGeometry, flight_mach, T_
         S = f_e * d / (m0 * c0)
         F_wheel, F_strut = gear_spectra(S, wheels)
         D_wheel = 1.5 * np.sin(theta) ** 2
-        D_strut = 3.0 * np.sin(theta) ** 2 * math.sin(phi) ** 2
-        out += g * count * scale * (p_wheel * D_wheel[:, None] * F_wheel
-                                    + p_strut * D_strut[:, None] * F_strut)
-    return out
+        for out, phi in zip(outs, phis):
+            D_strut = 3.0 * np.sin(theta) ** 2 * math.sin(phi) ** 2
+            out += g * count * scale * (p_wheel * D_wheel[:, None] * F_wheel
+                                        + p_strut * D_strut[:, None] * F_strut)
+    return outs
 
 
 def fink_airframe_warnings(f, theta, geometry: AirframeGeometry, flight_mach, T_amb, p_amb,

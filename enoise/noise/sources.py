@@ -249,15 +249,26 @@ def source_terms(names, f, source, jet, engine: EngineNoiseState | None,
                 return core_combustion_spectrum(f, theta, state, m0, t0, p0)
             terms.append((k, None, fn))
         elif name == "airframe":
-            from .fink_airframe import f16_geometry, fink_airframe_spectrum
+            from .fink_airframe import f16_geometry, fink_airframe_spectra
 
             geometry = f16_geometry()
-            for c in (-1.0, 0.0, 1.0):
-                phi = math.acos(c)
+            nodes = (-1.0, 0.0, 1.0)
+            phis = tuple(math.acos(c) for c in nodes)
+            last = {}
 
-                def fn(theta, phi=phi):
-                    return fink_airframe_spectrum(f, theta, geometry, m0, t0, p0,
-                                                  airframe.flap, airframe.gear, phi)
+            def spectra(theta, phis=phis, last=last):
+                """The three azimuth nodes' spectra in one call, kept for the same angles."""
+                theta = np.asarray(theta, dtype=float)
+                if not ("theta" in last and last["theta"].shape == theta.shape
+                        and np.array_equal(last["theta"], theta)):
+                    last["p2"] = fink_airframe_spectra(f, theta, geometry, m0, t0, p0,
+                                                       airframe.flap, airframe.gear, phis)
+                    last["theta"] = theta.copy()
+                return last["p2"]
+
+            for i, c in enumerate(nodes):
+                def fn(theta, i=i):
+                    return spectra(theta)[i]
                 terms.append((k, c, fn))
         else:
             parse_sources(names)  # raises naming the allowed names
