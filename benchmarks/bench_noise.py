@@ -18,7 +18,7 @@
    trajectory and the constant benchmark jet is used; the output says which.
 
 3. All five sources (``--sources``, default on): the several-source kernel with its metric
-   updates, compiled (enoise.noise.compiled.source_step, 1 and 2 threads) against the numpy
+   updates, compiled (enoise.noise.compiled.source_step, one thread) against the numpy
    reference (kernel.grid_source_levels + metrics updates), on the take-off scenario's grid at
    100 m (51 681 receivers) and 50 m (205 761), in million receiver x band evaluations per
    second; and NoiseModel.step in ms per step for jet mixing only and all five sources with
@@ -291,10 +291,8 @@ def sources_kernel(repeats: int) -> None:
     engine, airframe = EngineNoiseState(**ENGINE_STATE), AirframeState(flap=0.35, gear=1.0)
     src = SourceState(x=3000.0, y=0.0, h=300.0, vx=150.0, vy=0.0, vh=10.0, phi=0.05,
                       theta=0.12, psi=0.0, Mach=0.44, p_amb=99000.0, T_amb=286.0)
-    threads = numba.get_num_threads()
     print(f"all five sources (jet shock silent: fully expanded jet, as in the take-offs), "
-          f"{_load()}, numba {numba.__version__} threading layer "
-          f"{numba.config.THREADING_LAYER}, {threads} threads:")
+          f"{_load()}, numba {numba.__version__}:")
     for spacing in (100.0, 50.0):
         grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, spacing)
         params = NoiseParameters(grid=grid, sources=ALL_SOURCES)
@@ -327,16 +325,8 @@ def sources_kernel(repeats: int) -> None:
             for k, acc in enumerate(per_source):
                 acc.update(1.0, 0.1, lv.energy[k], lv.r1, lv.doppler, c)
 
-        def fused_1():
-            numba.set_num_threads(1)
-            try:
-                fused()
-            finally:
-                numba.set_num_threads(threads)
-
         fused()
-        med = _interleaved({"reference": reference, "compiled 1 thread": fused_1,
-                            f"compiled {threads} threads": fused}, repeats)
+        med = _interleaved({"reference": reference, "compiled": fused}, repeats)
         print(f"  {grid.nx} x {grid.ny} = {n} receivers ({spacing:g} m) x {model.f.size} bands, "
               f"{len(inputs.term_source)} active terms, kernel + metric updates (total, phase, "
               f"5 sources), median of {repeats}:")

@@ -14,9 +14,12 @@ instantaneous level.  No (n, n_terms) temporaries are formed.
 Arithmetic is float64 per receiver on the float32 tables of :mod:`enoise.noise.kernel`
 (the reference numpy path works in float32 throughout); both paths agree to well below
 1e-3 dB (tests/physics/test_noise_compiled_kernel.py).  Receivers are processed in fixed
-chunks of :data:`CHUNK` with ``prange`` over chunks; every receiver's result depends on
-that receiver alone and the per-chunk maxima are reduced in chunk order, so results are
-bit-identical run to run and for any thread count.
+chunks of :data:`CHUNK` on one thread; every receiver's result depends on that receiver
+alone and the per-chunk maxima are reduced in chunk order, so results are bit-identical run
+to run.  Threads (``parallel=True``, ``prange`` over the chunks) were measured not to pay on
+the two-core machine this is developed on, shared with other jobs: OpenMP's waiting worker
+threads took CPU time from the co-simulation's own thread and a noise step became up to
+three times slower (benchmarks/bench_takeoff.py), so the kernel is serial.
 
 Compile cache.  The functions are compiled on first use and cached on disk
 (``cache=True``).  numba's own cache locators key the cache on the source file's folder,
@@ -36,10 +39,10 @@ import math
 import os
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from numba.core import caching as _caching
 
-#: Receivers per parallel work item (fixed: the result does not depend on the thread count).
+#: Receivers per chunk (the step's maxima are reduced per chunk, then over chunks in order).
 CHUNK = 2048
 #: Node marker of an azimuth-independent term (the azimuth nodes are -1, 0, 1).
 NO_AZIMUTH = 2.0
@@ -138,7 +141,7 @@ def _receiver(k, rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, s
     return total, r1, doppler, near
 
 
-@njit(cache=True, fastmath=False, parallel=True)
+@njit(cache=True, fastmath=False)
 def source_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent, n_sources,
                 t, dt, inv_c, floor, total_acc, phase_acc, source_acc, near, la_out):
     """One emission step over receivers ``rx, ry`` with in-place accumulation.
@@ -186,7 +189,7 @@ def source_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, si
     stats[:, 1] = 1.0
     keep_sources = source_acc.shape[1] > 0
     store = la_out.shape[0] == n
-    for c in prange(n_chunks):
+    for c in range(n_chunks):
         es = np.empty(n_sources, dtype=np.float64)
         la_hi = 10.0 * math.log10(floor)
         dop_lo = 1.0
@@ -232,7 +235,7 @@ def source_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, si
     return out
 
 
-@njit(cache=True, fastmath=False, parallel=True)
+@njit(cache=True, fastmath=False)
 def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent,
                   n_sources, floor):
     """Levels without accumulation (arguments as :func:`source_step`): LA [dB] (n,), energy
@@ -245,7 +248,7 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     doppler = np.empty(n)
     near = np.empty(n, dtype=np.bool_)
     n_chunks = (n + CHUNK - 1) // CHUNK
-    for c in prange(n_chunks):
+    for c in range(n_chunks):
         es = np.empty(n_sources, dtype=np.float64)
         for k in range(c * CHUNK, min((c + 1) * CHUNK, n)):
             total, r1, dop, is_near = _receiver(k, rx, ry, geo, table, n_theta, n_nodes,
