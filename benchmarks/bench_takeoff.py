@@ -123,13 +123,18 @@ def one_run(scenario: Path, grid_spacing: float | None, sources: str,
 
     load0 = os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="bench-sources-") as tmp:
+        from orchestrator.scenario import load_scenario_file
+
+        load_scenario_file(scenario)  # FMU build (if stale) outside the CPU time below
+        cpu0 = time.process_time()
         _, res, meta, totals, counts = split_run(scenario, Path(tmp), grid_spacing, sources,
                                                  kernel)
+        cpu = time.process_time() - cpu0
     other = sum(v for k, v in totals.items() if k != "noise")
     return {"wall_s": meta["wall_time_s"], "status": res.status,
             "noise_ms": 1e3 * totals.get("noise", 0.0) / max(counts.get("noise", 1), 1),
             "noise_s": totals.get("noise", 0.0), "other_fmus_s": other,
-            "noise_steps": counts.get("noise", 0),
+            "noise_steps": counts.get("noise", 0), "cpu_s": cpu,
             "load": [round(load0, 2), round(os.getloadavg()[0], 2)]}
 
 
@@ -141,6 +146,7 @@ def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int,
     import statistics
 
     walls: dict[str, list[float]] = {JET_ONLY: [], ALL_SOURCES: []}
+    cpus: dict[str, list[float]] = {JET_ONLY: [], ALL_SOURCES: []}
     noise_ms: dict[str, list[float]] = {JET_ONLY: [], ALL_SOURCES: []}
     ok = True
     for r in range(repeats):
@@ -161,10 +167,12 @@ def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int,
                 continue
             ok &= out["status"] == "done"
             walls[sources].append(out["wall_s"])
+            cpus[sources].append(out.get("cpu_s", float("nan")))
             noise_ms[sources].append(out["noise_ms"])
             extra = ""
             if "load" in out:
-                extra = (f", noise total {out['noise_s']:.1f} s in {out['noise_steps']} steps, "
+                extra = (f", process CPU {out['cpu_s']:.1f} s, "
+                         f"noise total {out['noise_s']:.1f} s in {out['noise_steps']} steps, "
                          f"flight + engine fmi2DoStep {out['other_fmus_s']:.1f} s, load average "
                          f"{out['load'][0]:.1f} at start, {out['load'][1]:.1f} at end")
             print(f"  run {r + 1}: sources = {sources!r}: simulate() {out['wall_s']:.2f} s, "
@@ -178,6 +186,10 @@ def sources_comparison(scenario: Path, grid_spacing: float | None, repeats: int,
           f"(noise {med_noise[ALL_SOURCES]:.2f} ms/step): all/jet-only = "
           f"{med[ALL_SOURCES] / med[JET_ONLY]:.3f} ({100 * (med[ALL_SOURCES] / med[JET_ONLY] - 1):+.1f} %; "
           f"target <= 1.15)")
+    cpu = {k: statistics.median(v) for k, v in cpus.items()}
+    print(f"  process CPU time (insensitive to other jobs on the machine): jet mixing only "
+          f"{cpu[JET_ONLY]:.1f} s, all five sources {cpu[ALL_SOURCES]:.1f} s: all/jet-only = "
+          f"{cpu[ALL_SOURCES] / cpu[JET_ONLY]:.3f}")
     return 0 if ok else 1
 
 
