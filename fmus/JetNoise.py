@@ -16,7 +16,9 @@ core, airframe) selects the sources summed on the same propagation (enoise.noise
 jet_shock, fan and core take the engine's noise-state inputs (fan, combustor, nozzle design
 Mach, fully expanded Mach), airframe the flight's ``flap`` and ``gear``; the result keeps each
 source's LA_max and SEL beside the total.  An unknown source name is refused at
-initialisation with the allowed names.
+initialisation with the allowed names.  The parameter ``kernel`` chooses the grid kernel:
+``compiled`` (default, enoise.noise.compiled) or ``reference`` (the numpy kernel); another value
+is refused at initialisation naming the two.
 Bad parameters are refused at initialisation (fmi2Fatal) and bad inputs at the step
 (fmi2Discard, enoise_fmi.guard), each after logging the reason; soft validity limits of
 the source methods are logged as warnings once per limit (the first time, with the value),
@@ -99,6 +101,7 @@ class JetNoise(Fmi2Slave):
                                ground=bool(self.ground), n_day=self.n_day,
                                n_evening=self.n_evening, n_night=self.n_night,
                                far_field_distance=self.far_field_distance,
+                               kernel=str(self.kernel),
                                phase_names=tuple(v.strip() for v in str(self.phase_names).split(";")),
                                receiver_lines=_numbers("receiver_lines_y", self.receiver_lines_y),
                                footprint_times=_numbers("footprint_times", self.footprint_times),

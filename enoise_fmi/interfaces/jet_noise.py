@@ -118,6 +118,8 @@ def variables() -> list[Variable]:
                  "fan source: rotor-stator spacing, % of rotor chord"),
         Variable("fan_inlet_guide_vanes", "Boolean", "parameter", "", fan.inlet_guide_vanes,
                  "fan source: the fan has inlet guide vanes"),
+        Variable("kernel", "String", "parameter", "", "compiled",
+                 "grid kernel: compiled (numba, default) or reference (numpy)"),
         Variable("absorption", "String", "parameter", "", "iso9613_1",
                  "atmospheric absorption: iso9613_1, sae_arp866a or none"),
         Variable("ground", "Boolean", "parameter", "", True,
