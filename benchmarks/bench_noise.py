@@ -381,7 +381,7 @@ def compile_cache() -> None:
 
     root = Path(__file__).resolve().parents[1]
     with tempfile.TemporaryDirectory(prefix="bench-numba-cache-") as tmp:
-        env = {**os.environ, "NUMBA_CACHE_DIR": tmp, "PYTHONPATH": str(root)}
+        env = {**os.environ, "ENOISE_NUMBA_CACHE_DIR": tmp, "PYTHONPATH": str(root)}
         rows = []
         for label in ("empty cache (compile)", "cache filled (load)", "cache filled (load)"):
             t0 = time.perf_counter()

@@ -28,7 +28,6 @@ seconds) and nothing is written.
 from __future__ import annotations
 
 import hashlib
-import os
 import sys
 import tempfile
 from pathlib import Path
@@ -36,6 +35,8 @@ from pathlib import Path
 import numba
 from numba.core import caching as _caching
 from numba.extending import overload, register_jitable
+
+from ..compile_cache import cache_root
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -60,13 +61,7 @@ _SOURCE_HASH = _source_hash()
 
 def _cache_dir() -> Path | None:
     """The writable cache folder of this source version, or None."""
-    base = os.environ.get("ENOISE_NUMBA_CACHE_DIR")
-    if base:
-        root = Path(base)
-    else:
-        xdg = os.environ.get("XDG_CACHE_HOME")
-        root = (Path(xdg) if xdg else Path.home() / ".cache") / "enoise" / "numba"
-    path = root / _SOURCE_HASH
+    path = cache_root() / _SOURCE_HASH
     try:
         path.mkdir(parents=True, exist_ok=True)
         tempfile.TemporaryFile(dir=path).close()

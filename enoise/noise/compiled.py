@@ -13,7 +13,7 @@ instantaneous level.  No (n, n_terms) temporaries are formed.
 
 Arithmetic is float64 per receiver on the float32 tables of :mod:`enoise.noise.kernel`
 (the reference numpy path works in float32 throughout); both paths agree to well below
-1e-3 dB (tests/physics/test_noise_compiled_kernel.py).  Receivers are processed in fixed
+1e-3 dB (tests/physics/noise/test_compiled.py).  Receivers are processed in fixed
 chunks of :data:`CHUNK` on one thread; every receiver's result depends on that receiver
 alone and the per-chunk maxima are reduced in chunk order, so results are bit-identical run
 to run.  Threads (``parallel=True``, ``prange`` over the chunks) were measured not to pay on
@@ -24,10 +24,10 @@ three times slower (benchmarks/bench_takeoff.py), so the kernel is serial.
 Compile cache.  The functions are compiled on first use and cached on disk
 (``cache=True``).  numba's own cache locators key the cache on the source file's folder,
 which changes with every extraction of an FMU (and is read-only in an installed FMU), so
-this module registers :class:`_ContentCacheLocator` for itself only: the cache lives in
-``$NUMBA_CACHE_DIR/enoise`` when that is set, else ``$XDG_CACHE_HOME/enoise/numba``
-(``~/.cache`` when unset), in a subfolder named by the SHA-256 of this file's content, and
-never in the package folder.  A source change thus gets a new cache, an unchanged source
+this module registers :class:`_ContentCacheLocator` for itself only: the cache lives under
+:func:`enoise.compile_cache.cache_root` (``$ENOISE_NUMBA_CACHE_DIR``, else
+``$XDG_CACHE_HOME/enoise/numba``), in a subfolder named by the SHA-256 of this file's
+content, and never in the package folder.  A source change thus gets a new cache, an unchanged source
 found at any path reuses it.  Where no cache folder is writable numba's default locators
 apply (recompilation in every process).
 """
@@ -42,6 +42,8 @@ import numpy as np
 from numba import njit
 from numba.core import caching as _caching
 
+from ..compile_cache import cache_root
+
 #: Receivers per chunk (the step's maxima are reduced per chunk, then over chunks in order).
 CHUNK = 2048
 #: Node marker of an azimuth-independent term (the azimuth nodes are -1, 0, 1).
@@ -50,14 +52,9 @@ NO_AZIMUTH = 2.0
 
 def cache_dir() -> str:
     """Folder of this module's compile cache (module docstring), not created here."""
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        root = os.path.join(os.environ["NUMBA_CACHE_DIR"], "enoise")
-    else:
-        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-        root = os.path.join(base, "enoise", "numba")
     with open(__file__, "rb") as fh:
         digest = hashlib.sha256(fh.read()).hexdigest()[:16]
-    return os.path.join(root, f"compiled-{digest}")
+    return os.path.join(cache_root(), f"compiled-{digest}")
 
 
 class _ContentCacheLocator(_caching._SourceFileBackedLocatorMixin, _caching._CacheLocator):

@@ -132,7 +132,7 @@ class NoiseParameters:
         per receiver), "reference" the numpy kernel
         :func:`enoise.noise.kernel.grid_source_levels` and the updates of
         :mod:`enoise.noise.metrics`; they agree to well below 1e-3 dB
-        (tests/physics/test_noise_compiled_kernel.py).
+        (tests/physics/noise/test_compiled.py).
     far_field_distance : float
         R [m], 1..1000 (default 30, see FAR_FIELD_DISTANCE): receivers closer than R to
         the source in a step are evaluated at R and flagged near-field.

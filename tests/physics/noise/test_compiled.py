@@ -168,7 +168,7 @@ def _files(root: Path) -> set:
 def test_compile_cache_outside_a_read_only_package(tmp_path):
     """The package copied to two fresh folders, made read-only (as an extracted FMU without
     write access): the first process compiles and writes its cache only into the cache folder
-    ($NUMBA_CACHE_DIR/enoise/...), nothing into the package; the second, from the other
+    ($ENOISE_NUMBA_CACHE_DIR/...), nothing into the package; the second, from the other
     folder, loads from that cache (cache hits, no compilation)."""
     repo = Path(__file__).resolve().parents[2]
     cache = tmp_path / "cache"
@@ -182,7 +182,7 @@ def test_compile_cache_outside_a_read_only_package(tmp_path):
             p.chmod(0o555 if p.is_dir() else 0o444)
         root.chmod(0o555)
         before = _files(root)
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(root),
+        env = {**os.environ, "ENOISE_NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(root),
                "PYTHONDONTWRITEBYTECODE": "1"}
         r = subprocess.run([sys.executable, "-c", _CHILD], cwd=str(tmp_path), env=env,
                            capture_output=True, text=True, timeout=600)
