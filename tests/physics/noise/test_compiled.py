@@ -22,8 +22,8 @@ from enoise.noise import kernel
 from enoise.noise.model import JetState, NoiseModel, NoiseParameters, SourceState
 from enoise.noise.receivers import Observers, ReceiverGrid
 from enoise.noise.sources import AirframeState, EngineNoiseState
-from tests.physics.test_noise_kernel import C, F, directive
-from tests.physics.test_noise_source_kernel import _setup, airframe_terms, forward, grass
+from .test_kernel import C, F, directive
+from .test_kernel_sources import _setup, airframe_terms, forward, grass
 
 #: Agreement of the compiled and the reference path [dB].
 AGREEMENT_DB = 1e-3
@@ -47,7 +47,7 @@ def test_compiled_levels_match_reference_and_exact(hs):
     """compiled_source_levels vs grid_source_levels (same tables): total LA within 1e-3 dB,
     per-source levels within 1e-3 dB where the source is within 60 dB of the total, r1 within
     1e-3 m, Doppler factor within 1e-6, same near-field flags; vs the exact model within
-    0.2 dB (the tabulated kernels' tolerance, tests/physics/test_noise_source_kernel.py)."""
+    0.2 dB (the tabulated kernels' tolerance, tests/physics/noise/test_kernel_sources.py)."""
     prop = grass()
     rx, ry, pos, ax, az, vel = _setup(hs)
     terms = [(0, None, directive), (1, None, forward)] + airframe_terms(2)
