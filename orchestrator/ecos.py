@@ -27,6 +27,15 @@ Recorded: every connected output and every requested output (``settings.outputs`
 every step. Runs end at ``stop`` or, when the SSP names ``stop_when``, after the step at which
 one of its Boolean outputs turns true (already after initialisation: no step), as
 :func:`orchestrator.master.simulate` does.
+
+The child writes its results after fmi2Terminate and before Ecos frees the instances, and
+reports both stages on stderr; it ends with ``os._exit`` (no interpreter shutdown with the
+pythonfmu libraries loaded, PythonFMU https://github.com/NTNU-IHB/PythonFMU/issues/228).  A
+child died once with SIGSEGV in a full test-suite run, with no output (the stage is unknown;
+not in 3 of 3 reruns of the same case).  The stage reports tell the two cases apart: a crash
+while Ecos frees the instances after a complete run returns the complete results with a
+RuntimeWarning naming the crash; a crash at any earlier stage is a CouplingError showing the
+last stage reached.
 """
 
 from __future__ import annotations
@@ -41,6 +50,7 @@ import shutil
 import subprocess
 import sys
 import sysconfig
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -274,7 +284,13 @@ def run_ecos(ssp_path: Path, stop: float, step: float, workdir: Path,
             env=ecos_environment(), cwd=workdir, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired as exc:
         raise CouplingError(f"Ecos run of {ssp_path} did not finish in {timeout} s") from exc
-    if proc.returncode != 0 or not result.exists():
+    if proc.returncode != 0 and result.exists() and TERMINATED in proc.stderr and FREED not in proc.stderr:
+        # the run was complete and its results written; the process died freeing the
+        # instances (module docstring): the results stand, the crash is reported
+        warnings.warn(f"Ecos run of {ssp_path}: the process died with exit {proc.returncode} while "
+                      "freeing the FMU instances, after fmi2Terminate and after the results were "
+                      "written; the results are complete", RuntimeWarning, stacklevel=2)
+    elif proc.returncode != 0 or not result.exists():
         raise CouplingError(f"Ecos run of {ssp_path} failed (exit {proc.returncode}):\n"
                             f"{_tail(proc.stderr)}{_tail(proc.stdout)}")
     with np.load(result) as data:
@@ -316,6 +332,7 @@ def _worker(spec_path: Path) -> None:
         def stop_now() -> bool:
             return any(sim.get_bool(v) for v in spec["stop_when"])
 
+        _stage("initialised")
         sample()
         if not stop_now():
             for _ in range(spec["n_steps"]):
@@ -324,14 +341,27 @@ def _worker(spec_path: Path) -> None:
                 if stop_now():
                     break
         sim.terminate()
+        _stage(TERMINATED)
+        arrays = {"time": np.asarray(times, dtype=np.float64)}
+        for key, _, t in spec["variables"]:
+            arrays[key] = np.asarray(columns[key], dtype=_DTYPES[t])
+        tmp = Path(spec["result"]).with_suffix(".tmp.npz")
+        np.savez(tmp, **arrays)
+        os.replace(tmp, spec["result"])
     finally:
         sim.free()
-    arrays = {"time": np.asarray(times, dtype=np.float64)}
-    for key, _, t in spec["variables"]:
-        arrays[key] = np.asarray(columns[key], dtype=_DTYPES[t])
-    tmp = Path(spec["result"]).with_suffix(".tmp.npz")
-    np.savez(tmp, **arrays)
-    os.replace(tmp, spec["result"])
+    _stage(FREED)
+    sys.stdout.flush()
+    os._exit(0)   # no interpreter shutdown with pythonfmu libraries loaded (module docstring)
+
+
+#: Stages the Ecos child reports on stderr (the parent tells a crash while the FMUs are freed,
+#: after a complete run, from one before).
+TERMINATED, FREED = "ecos child: terminated, results written", "ecos child: instances freed"
+
+
+def _stage(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
 
 
 # --------------------------------------------------------------------------------------

@@ -20,7 +20,7 @@ from enoise.atmosphere import state
 from enoise.engine import off_design as od
 from enoise.engine.engine import F100Engine
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 #: Operating points (throttle, Mach, altitude [m]) across the envelope: idle, part power,
 #: military, maximum, sea level to 12 km.

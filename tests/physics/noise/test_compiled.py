@@ -170,7 +170,7 @@ def test_compile_cache_outside_a_read_only_package(tmp_path):
     write access): the first process compiles and writes its cache only into the cache folder
     ($ENOISE_NUMBA_CACHE_DIR/...), nothing into the package; the second, from the other
     folder, loads from that cache (cache hits, no compilation)."""
-    repo = Path(__file__).resolve().parents[2]
+    repo = Path(__file__).resolve().parents[3]
     cache = tmp_path / "cache"
     outs = []
     for name in ("first", "second"):
