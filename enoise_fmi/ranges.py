@@ -67,6 +67,8 @@ PARAMETER_RANGES: dict[str, dict[str, tuple[float, float]]] = {
         "f_max": (50.0, 10000.0),
         "n_day": (0.0, 1e6), "n_evening": (0.0, 1e6), "n_night": (0.0, 1e6),
         "far_field_distance": (1.0, 1000.0),
+        "sampling_angle": (1e-3, 0.2),
+        "sampling_level": (0.01, 3.0),
         "lowest_level": (0.0, 150.0),
         "sel_tolerance": (1e-6, 3.0),
         **{f"obs{k}_{c}": (-1e6, 1e6) for k in range(1, 9) for c in ("x", "y")},
@@ -139,6 +141,7 @@ PARAMETER_CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
         "source_method": ("stone", "sae_arp876"),
         "absorption": ("iso9613_1", "sae_arp866a", "none"),
         "kernel": ("compiled", "reference"),
+        "receiver_sampling": ("adaptive", "every_step"),
     },
 }
 

@@ -18,7 +18,9 @@ Mach, fully expanded Mach), airframe the flight's ``flap`` and ``gear``; the res
 source's LA_max and SEL beside the total.  An unknown source name is refused at
 initialisation with the allowed names.  The parameter ``kernel`` chooses the grid kernel:
 ``compiled`` (default, enoise.noise.compiled) or ``reference`` (the numpy kernel); another value
-is refused at initialisation naming the two.
+is refused at initialisation naming the two.  ``receiver_sampling`` chooses which grid
+receivers a step evaluates: ``adaptive`` (default, enoise.noise.sampling; bounds
+``sampling_angle`` and ``sampling_level``) or ``every_step`` (the reference path).
 Bad parameters are refused at initialisation (fmi2Fatal) and bad inputs at the step
 (fmi2Discard, enoise_fmi.guard), each after logging the reason; soft validity limits of
 the source methods are logged as warnings once per limit (the first time, with the value),
@@ -102,6 +104,9 @@ class JetNoise(Fmi2Slave):
                                n_evening=self.n_evening, n_night=self.n_night,
                                far_field_distance=self.far_field_distance,
                                kernel=str(self.kernel),
+                               receiver_sampling=str(self.receiver_sampling),
+                               sampling_angle=self.sampling_angle,
+                               sampling_level=self.sampling_level,
                                phase_names=tuple(v.strip() for v in str(self.phase_names).split(";")),
                                receiver_lines=_numbers("receiver_lines_y", self.receiver_lines_y),
                                footprint_times=_numbers("footprint_times", self.footprint_times),

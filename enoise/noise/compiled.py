@@ -16,10 +16,11 @@ Arithmetic is float64 per receiver on the float32 tables of :mod:`enoise.noise.k
 1e-3 dB (tests/physics/noise/test_compiled.py).  Receivers are processed in fixed
 chunks of :data:`CHUNK` on one thread; every receiver's result depends on that receiver
 alone and the per-chunk maxima are reduced in chunk order, so results are bit-identical run
-to run.  Threads (``parallel=True``, ``prange`` over the chunks) were measured not to pay on
-the two-core machine this is developed on, shared with other jobs: OpenMP's waiting worker
-threads took CPU time from the co-simulation's own thread and a noise step became up to
-three times slower (benchmarks/bench_takeoff.py), so the kernel is serial.
+to run.  :func:`source_step` (every receiver in every step) is serial: with OpenMP's spinning
+waiting threads it became up to three times slower on a busy two-core machine
+(benchmarks/bench_takeoff.py).  :func:`adaptive_step` runs its chunks on numba's threads
+(``prange``; OMP_WAIT_POLICY=PASSIVE, below): 1.67 times faster on two cores, results
+bit-identical for any thread count.
 
 Compile cache.  The functions are compiled on first use and cached on disk
 (``cache=True``).  numba's own cache locators key the cache on the source file's folder,
@@ -39,7 +40,14 @@ import math
 import os
 
 import numpy as np
-from numba import njit
+
+# The adaptive kernel runs on numba's threads (OpenMP layer where present): waiting worker
+# threads sleep instead of spinning, so they take no CPU from the co-simulation's own thread
+# between the kernel's parallel loops (measured: the same wall time, 20 % less CPU).  Set
+# before numba starts its thread pool; a value the user set is kept.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+from numba import njit, prange  # noqa: E402
 from numba.core import caching as _caching
 
 from ..compile_cache import cache_root
@@ -257,3 +265,159 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
             doppler[k] = dop
             near[k] = is_near
     return LA, energy, r1_out, doppler, near
+
+
+# ---------------------------------------------------------------------------------------------
+# Adaptive receiver sampling
+#
+# A receiver is evaluated only when its geometry or the source may have changed by more than a
+# set amount since its last evaluation; the emission steps in between are filled by linear
+# interpolation in time of its Doppler-weighted energies (the trapezoid counterpart of the
+# rectangle rule of every-step sampling).  The bound, per receiver k and step i (emission
+# step dt_i, source speed V_i, direct distance r_k,i):
+#
+#   - the source moves V_i dt_i, so the direction from the receiver to the source turns by at
+#     most V_i dt_i / r_k,i (rad) and ln r changes by at most the same amount (first order in
+#     V dt / r);
+#   - the body axes turn by beta_i (rad), which changes every emission angle by at most beta_i;
+#   - the source's A-weighted level at 1 m changes by at most dL_i (dB) at every emission angle.
+#
+# The sweep  s_k = sum over steps since the last evaluation of
+#   (V_i dt_i / r_k,i + beta_i) / angle_step + dL_i / level_step
+# is kept per receiver; the receiver is evaluated at the step after which one more step like
+# the present one would take s_k above 1.  Between two evaluations, therefore, the emission
+# angle changes by at most angle_step, the distance by at most a factor exp(angle_step) and
+# the source level by at most level_step (to first order in the change of the rates over one
+# step).  A forced step evaluates every receiver (flight-phase changes, kept footprints, the
+# end of the run).
+# ---------------------------------------------------------------------------------------------
+
+
+@njit(cache=True, parallel=True, fastmath=False)
+def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent,
+                  n_sources, t, dt, inv_c, floor, total_acc, phase_acc, skipped_phase_acc,
+                  source_acc, near, la_out, step_index, prefix_dt, prefix_tdt, step_time,
+                  last_step, last_g, sweep, sweep_distance, sweep_common, force):
+    """One emission step with adaptive receiver sampling (section comment above).
+
+    Arguments as :func:`source_step` up to ``la_out`` (``la_out`` is written only for the
+    receivers evaluated in this step), and
+
+    skipped_phase_acc : float64 (3, n)
+        Accumulator of the flight phase of the skipped steps (the phase of the previous step:
+        a phase change forces every receiver, so skipped steps never span two phases).
+    step_index : int
+        Index b of this step (0 for the first).
+    prefix_dt, prefix_tdt : float64 (>= b + 1,)
+        Running sums over steps 0..i of dt_i and t_i dt_i [s, s^2].
+    step_time : float64 (>= b + 1,)
+        Emission time of every step so far [s].
+    last_step : int64 (n,)
+        Step of each receiver's last evaluation (-1: none yet); updated.
+    last_g : float64 (1 + n_sources, n)
+        Doppler-weighted energies of the last evaluation (total, then each source); updated.
+    sweep : float64 (n,)
+        The sweep s_k since the last evaluation; updated.
+    sweep_distance : float
+        V_b dt_b / angle_step [m]: the geometric sweep of this step is sweep_distance / r_k.
+    sweep_common : float
+        beta_b / angle_step + dL_b / level_step [-] of this step.
+    force : bool
+        Evaluate every receiver not yet evaluated in this step.
+
+    Returns
+    -------
+    float64 (3,)
+        Largest LA [dB] and smallest Doppler factor of the evaluated receivers (floor and 1
+        when none), number of receivers evaluated.
+    """
+    n = rx.shape[0]
+    n_chunks = (n + CHUNK - 1) // CHUNK
+    stats = np.empty((max(n_chunks, 1), 3))
+    floor_db = 10.0 * math.log10(floor)
+    stats[:, 0] = floor_db
+    stats[:, 1] = 1.0
+    stats[:, 2] = 0.0
+    keep_sources = source_acc.shape[1] > 0
+    store = la_out.shape[0] == n
+    sx, sy, dh = geo[0], geo[1], geo[2]
+    r_min = geo[17]
+    for c in prange(n_chunks):
+        es = np.empty(n_sources, dtype=np.float64)
+        la_hi = floor_db
+        dop_lo = 1.0
+        count = 0.0
+        for k in range(c * CHUNK, min((c + 1) * CHUNK, n)):
+            a = last_step[k]
+            if a == step_index:
+                continue
+            if not force and a >= 0:
+                dx = np.float64(rx[k]) - sx
+                dy = np.float64(ry[k]) - sy
+                r = max(math.sqrt(dx * dx + dy * dy + dh * dh), r_min)
+                inc = sweep_distance / r + sweep_common
+                s = sweep[k] + inc
+                if s + inc <= 1.0:
+                    sweep[k] = s
+                    continue
+            total, r1, doppler, is_near = _receiver(k, rx, ry, geo, table, n_theta, n_nodes,
+                                                    term_source, term_node, silent, es)
+            if total < floor:
+                total = floor
+            la = 10.0 * math.log10(total)
+            t_rec = t + r1 * inv_c
+            g = total * doppler
+            w_a = 0.0
+            w_b = dt
+            if a >= 0 and a < step_index - 1:
+                skipped = prefix_dt[step_index - 1] - prefix_dt[a]
+                t_a = step_time[a]
+                moment = prefix_tdt[step_index - 1] - prefix_tdt[a] - t_a * skipped
+                w_skip_b = moment / (t - t_a)
+                w_a = skipped - w_skip_b
+                skipped_phase_acc[2, k] += w_a * last_g[0, k] + w_skip_b * g
+                w_b = dt + w_skip_b
+                total_acc[2, k] += w_a * last_g[0, k] + w_b * g
+                phase_acc[2, k] += g * dt
+            else:
+                total_acc[2, k] += g * dt
+                phase_acc[2, k] += g * dt
+            if la > total_acc[0, k]:
+                total_acc[0, k] = la
+                total_acc[1, k] = t_rec
+            if la > phase_acc[0, k]:
+                phase_acc[0, k] = la
+                phase_acc[1, k] = t_rec
+            last_g[0, k] = g
+            for s_i in range(n_sources):
+                e = es[s_i]
+                g_s = e * doppler
+                if keep_sources:
+                    if e > source_acc[0, s_i, k]:
+                        source_acc[0, s_i, k] = e
+                        source_acc[1, s_i, k] = t_rec
+                    source_acc[2, s_i, k] += w_a * last_g[1 + s_i, k] + w_b * g_s
+                last_g[1 + s_i, k] = g_s
+            last_step[k] = step_index
+            sweep[k] = 0.0
+            if is_near:
+                near[k] = True
+            if store:
+                la_out[k] = la
+            if la > la_hi:
+                la_hi = la
+            if doppler < dop_lo:
+                dop_lo = doppler
+            count += 1.0
+        stats[c, 0] = la_hi
+        stats[c, 1] = dop_lo
+        stats[c, 2] = count
+    out = np.empty(3)
+    out[0] = floor_db
+    out[1] = 1.0
+    out[2] = 0.0
+    for c in range(n_chunks):
+        out[0] = max(out[0], stats[c, 0])
+        out[1] = min(out[1], stats[c, 1])
+        out[2] += stats[c, 2]
+    return out

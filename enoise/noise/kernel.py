@@ -876,14 +876,16 @@ class CompiledInputs:
 
 def compiled_inputs(receiver_height: float, source_position, inlet_axis, down_axis, velocity,
                     sound_speed: float, terms: SourceTerms, propagation_table: PropagationTable,
-                    far_field_distance: float = R_MIN) -> CompiledInputs:
+                    far_field_distance: float = R_MIN, term=None) -> CompiledInputs:
     """Tables and geometry scalars of the compiled kernel (arguments as
-    :func:`grid_source_levels`); the (theta, distance) table is :func:`term_table`'s."""
+    :func:`grid_source_levels`); the (theta, distance) table is :func:`term_table`'s, or
+    ``term`` (its result for these tables, computed before)."""
     from .compiled import NO_AZIMUTH
 
     r_far = float(np.float32(check_far_field_distance(far_field_distance)))
     hs = float(source_position[2])
-    table, active = term_table(hs, receiver_height, terms, propagation_table, r_far)
+    table, active = term if term is not None else term_table(hs, receiver_height, terms,
+                                                             propagation_table, r_far)
     n_nodes = propagation_table.level.shape[0]
     c = float(sound_speed)
     geo = np.array([float(source_position[0]), float(source_position[1]),
@@ -904,7 +906,8 @@ def compiled_inputs(receiver_height: float, source_position, inlet_axis, down_ax
 def check_compiled_coverage(inputs: CompiledInputs, receiver_x, receiver_y) -> None:
     """Raise ModelRangeError (as :func:`grid_source_levels`) when a receiver lies beyond the
     propagation table or the source moves at or above the speed of sound (the compiled
-    kernel clamps instead, so this is checked before any accumulator changes)."""
+    kernel clamps instead, so this is checked before any accumulator changes).
+    ``receiver_x, receiver_y``: the receivers' coordinates [m], or only their (min, max)."""
     g = inputs.geo
     if float(np.sqrt(g[9] ** 2 + g[10] ** 2 + g[11] ** 2)) >= 1.0:
         raise ModelRangeError(

@@ -61,7 +61,7 @@ from .geometry import (body_x_axis, body_z_axis, check_source_state, emission_an
                        ground_height)
 from .kernel import (KERNELS, LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SpectrumFunction,
                      check_compiled_coverage, compiled_inputs, exact_source_levels,
-                     grid_source_levels, tabulate_propagation, tabulate_source_terms)
+                     grid_source_levels, tabulate_propagation, tabulate_source_terms, term_table)
 from .receivers import Observers, ReceiverGrid
 from .sources import (SOURCE_NAMES, AirframeState, EngineNoiseState, FanGeometry, parse_sources,
                       source_terms)
@@ -83,6 +83,26 @@ F_MAX_LIMIT = 10000.0
 FAR_FIELD_DISTANCE = 30.0
 #: Largest accepted far_field_distance [m] (beyond this the grid near the track is void).
 FAR_FIELD_DISTANCE_MAX = 1000.0
+#: Receiver sampling modes (NoiseParameters.receiver_sampling).
+RECEIVER_SAMPLINGS = ("adaptive", "every_step")
+#: Default largest change of emission angle between two evaluations of a receiver [rad]
+#: (2 deg; the accuracy against every-step sampling at half the emission step is checked in
+#: tests/physics/noise/test_adaptive_sampling.py).
+SAMPLING_ANGLE = float(np.radians(2.0))
+#: Default largest change of the source's A-weighted level at 1 m between two evaluations [dB].
+SAMPLING_LEVEL = 0.5
+#: Adaptive sampling keeps the source table while every input of the source methods stays
+#: within this relative change of the values it was built with.  The steepest law among the
+#: methods is jet mixing, about V_j^8 (Stone's velocity exponent, Stone 1974 NASA TM X-71618):
+#: 80 lg(1 + 1e-4) = 0.0035 dB.
+SOURCE_REUSE_RTOL = 1e-4
+#: Adaptive sampling keeps the propagation table while the source height stays within this
+#: relative change (of at least HEIGHT_REUSE_FLOOR [m]) of the table's.  Spreading and
+#: absorption change by at most 20 lg(1 + 1e-3) = 0.009 dB plus alpha * 1e-3 h; the
+#: ground-interference phase k (r2 - r1) ~ k 2 hs hr / d changes by the same relative 1e-3,
+#: 0.03 rad where a third-octave band still holds less than one fringe (phase < about 27 rad).
+HEIGHT_REUSE_RTOL = 1e-3
+HEIGHT_REUSE_FLOOR = 10.0
 
 
 @dataclass(frozen=True)
@@ -133,6 +153,19 @@ class NoiseParameters:
         :func:`enoise.noise.kernel.grid_source_levels` and the updates of
         :mod:`enoise.noise.metrics`; they agree to well below 1e-3 dB
         (tests/physics/noise/test_compiled.py).
+    receiver_sampling : {"adaptive", "every_step"}
+        Which grid receivers the compiled kernel evaluates in a step: "adaptive" (default)
+        those whose geometry or source may have changed by more than ``sampling_angle`` /
+        ``sampling_level`` since their last evaluation, the steps in between filled by linear
+        interpolation in time of their energies (:func:`enoise.noise.compiled.adaptive_step`);
+        "every_step" every receiver in every step (the reference path; always so with
+        ``kernel = "reference"``).
+    sampling_angle : float
+        Largest change of emission angle (and of ln distance, and turn of the body axes)
+        between two evaluations of a receiver [rad], 1e-3..0.2 (default 2 deg).
+    sampling_level : float
+        Largest change of the source's A-weighted level at 1 m between two evaluations of a
+        receiver [dB], 0.01..3 (default 0.5).
     far_field_distance : float
         R [m], 1..1000 (default 30, see FAR_FIELD_DISTANCE): receivers closer than R to
         the source in a step are evaluated at R and flagged near-field.
@@ -170,6 +203,9 @@ class NoiseParameters:
     n_distance: int = 256
     block: int = 2048
     kernel: Literal["compiled", "reference"] = "compiled"
+    receiver_sampling: Literal["adaptive", "every_step"] = "adaptive"
+    sampling_angle: float = SAMPLING_ANGLE
+    sampling_level: float = SAMPLING_LEVEL
     far_field_distance: float = FAR_FIELD_DISTANCE
     phase_names: tuple[str, ...] = ("ground roll", "rotation", "first climb", "clean-up",
                                     "second climb", "level-off", "level")
@@ -243,6 +279,13 @@ class NoiseParameters:
             problems.append(f"block = {self.block} outside 64..65536")
         if self.kernel not in KERNELS:
             problems.append(f"kernel = {self.kernel!r} not one of {KERNELS}")
+        if self.receiver_sampling not in RECEIVER_SAMPLINGS:
+            problems.append(f"receiver_sampling = {self.receiver_sampling!r} not one of "
+                            f"{RECEIVER_SAMPLINGS}")
+        if not (np.isfinite(self.sampling_angle) and 1e-3 <= self.sampling_angle <= 0.2):
+            problems.append(f"sampling_angle = {self.sampling_angle} rad outside 0.001..0.2 rad")
+        if not (np.isfinite(self.sampling_level) and 0.01 <= self.sampling_level <= 3.0):
+            problems.append(f"sampling_level = {self.sampling_level} dB outside 0.01..3 dB")
         if problems:
             raise ModelRangeError("; ".join(problems))
 
@@ -341,9 +384,18 @@ def build_propagation(params: NoiseParameters, f: np.ndarray) -> Propagation:
 
         sigma = params.flow_resistivity
         normalized_impedance(f, sigma)  # validates sigma against the model's limits now
+        known: dict[bytes, np.ndarray] = {}
 
         def impedance(f_sub):
-            return normalized_impedance(f_sub, sigma)
+            """Z at the sub-band frequencies, computed once per frequency set (every table and
+            observer evaluation asks for the same sub-band frequencies)."""
+            f_sub = np.asarray(f_sub, dtype=float)
+            key = f_sub.tobytes() + bytes(str(f_sub.shape), "ascii")
+            z = known.get(key)
+            if z is None:
+                z = known[key] = np.asarray(normalized_impedance(f_sub, sigma))
+                z.setflags(write=False)
+            return z
     return Propagation(f=f, alpha=_absorption(params, f), impedance=impedance,
                        sound_speed=float(np.sqrt(GAMMA * R_AIR * params.T_ground)),
                        weighting=np.asarray(a_weighting(f), dtype=float), n_sub=params.n_sub)
@@ -372,6 +424,65 @@ class _Presampled:
                     self.p2 = (both[:n_a], both[n_a:])
                 return self.p2[k]
         return self.fn(theta)
+
+
+class _TableSpectrum:
+    """Spectrum function of term ``k`` of a source table: mean-square pressure linear in
+    emission angle between the table's nodes (adaptive sampling's observer spectra)."""
+
+    def __init__(self, table, k: int):
+        self.power = table.power[k]
+        self.theta0, self.dtheta = table.theta0, table.dtheta
+
+    def __call__(self, theta):
+        x = (np.asarray(theta, dtype=float) - self.theta0) / self.dtheta
+        n = self.power.shape[0]
+        x = np.clip(x, 0.0, n - 1.0)
+        i = np.minimum(x.astype(int), n - 2)
+        w = (x - i)[:, None]
+        return self.power[i] * (1.0 - w) + self.power[i + 1] * w
+
+
+class _ObserverHistory:
+    """The observers' samples as arrays growing by doubling, with the running maximum of LA
+    and the running sum of exposure along the samples (for :meth:`NoiseModel.observer_levels`
+    in constant time per step)."""
+
+    def __init__(self, n_obs: int):
+        self.n = 0
+        self._n_obs = n_obs
+        self._allocate(256)
+
+    def _allocate(self, capacity: int):
+        old = getattr(self, "t_reception", None)
+        for name in ("t_reception", "LA", "OASPL", "LA_running_max", "exposure_running_sum"):
+            a = np.zeros((capacity, self._n_obs))
+            if old is not None:
+                a[:self.n] = getattr(self, name)[:self.n]
+            setattr(self, name, a)
+
+    def add(self, t_reception, LA, OASPL, exposure):
+        n = self.n
+        if n == self.t_reception.shape[0]:
+            self._allocate(2 * n)
+        self.t_reception[n], self.LA[n], self.OASPL[n] = t_reception, LA, OASPL
+        self.LA_running_max[n] = np.maximum(self.LA_running_max[n - 1], LA) if n else LA
+        self.exposure_running_sum[n] = (self.exposure_running_sum[n - 1] + exposure if n
+                                        else exposure)
+        self.n = n + 1
+
+
+def source_inputs(source: SourceState, jet: JetState, engine: EngineNoiseState | None,
+                  airframe: AirframeState | None) -> np.ndarray:
+    """Every input of the source methods in one vector (flight Mach number and ambient state,
+    the jet, the engine's and the airframe's noise states; SI): what the source table
+    depends on."""
+    values = [source.Mach, source.T_amb, source.p_amb, *(getattr(jet, f.name) for f in fields(jet))]
+    if engine is not None:
+        values += [getattr(engine, f.name) for f in fields(engine)]
+    if airframe is not None:
+        values += [getattr(airframe, f.name) for f in fields(airframe)]
+    return np.array(values, dtype=float)
 
 
 class NoiseModel:
@@ -405,6 +516,8 @@ class NoiseModel:
         gx, gy = params.grid.points()
         self._grid_x = gx.astype(np.float32)
         self._grid_y = gy.astype(np.float32)
+        self._grid_bounds = tuple(np.array([a.min(), a.max()]) if a.size else a
+                                  for a in (self._grid_x, self._grid_y))
         corners_x = np.array([params.grid.x_min, params.grid.x_max])
         corners_y = np.array([params.grid.y_min, params.grid.y_max])
         self._corners = np.array(np.meshgrid(corners_x, corners_y)).reshape(2, -1)
@@ -417,6 +530,18 @@ class NoiseModel:
         self.obs_near_field = np.zeros(n_obs, dtype=bool)
         self.silent_source_steps = 0
         self._table_cache = None
+        # adaptive receiver sampling: per-receiver state, the previous step's phase and the
+        # inputs of the last step (the end of the run evaluates every pending receiver there)
+        self._adaptive = params.kernel == "compiled" and params.receiver_sampling == "adaptive"
+        self._schedules: dict = {}
+        self._sweep = None
+        self._previous_phase: int | None = None
+        self._last_inputs = None
+        self.grid_evaluations = 0
+        self._source_cache = None
+        self._term_cache = None
+        self._warning_cache = None
+        self.source_reuses = 0
         # per source: grid and observer accumulators, observer histories (created at the
         # first step with the names of that step's sources)
         self.source_names: tuple[str, ...] | None = None
@@ -431,6 +556,7 @@ class NoiseModel:
         self._obs_LA: list[np.ndarray] = []
         self._obs_OASPL: list[np.ndarray] = []
         self._obs_band_levels: list[np.ndarray] = []
+        self._obs_history = _ObserverHistory(n_obs)
         # per flight phase: (grid, observer, line) accumulators, by phase number
         self._phase_metrics: dict[int, tuple] = {}
         lx = params.grid.x
@@ -489,19 +615,32 @@ class NoiseModel:
         (:func:`enoise.noise.sources.source_warnings`; raises where a hard limit is crossed)."""
         from .sources import source_warnings
 
+        inputs = source_inputs(source, jet, engine, airframe)
+        cached = self._warning_cache
+        if (self._adaptive and cached is not None and cached[0].shape == inputs.shape
+                and np.all(np.abs(inputs - cached[0]) <= SOURCE_REUSE_RTOL * np.abs(cached[0]))):
+            return list(cached[1])   # the state the source table is kept for (SOURCE_REUSE_RTOL)
         theta = np.linspace(0.0, np.pi, self.params.n_theta)
-        return list(source_warnings(self.params.sources, self.f, theta, source, jet, engine,
-                                    airframe, jet_method=self.params.source_method,
-                                    fan_geometry=self.params.fan_geometry))
+        out = list(source_warnings(self.params.sources, self.f, theta, source, jet, engine,
+                                   airframe, jet_method=self.params.source_method,
+                                   fan_geometry=self.params.fan_geometry))
+        self._warning_cache = (inputs, tuple(out))
+        return out
 
     def _propagation_table(self, source: SourceState):
         """Propagation table for the source height, reused while the height is unchanged
         (ground roll) and the grid stays within its distance range (exact reuse: the table
-        depends only on the heights, the band data and its distance range)."""
+        depends only on the heights, the band data and its distance range).  With adaptive
+        receiver sampling also while the height stays within HEIGHT_REUSE_RTOL of the table's
+        (the table's own height then also divides out its spreading, :func:`term_table`)."""
         d_max = float(np.max(np.hypot(self._corners[0] - source.x, self._corners[1] - source.y)))
         cached = self._table_cache
-        if cached is not None and cached[0] == source.h and d_max <= cached[1]:
-            return cached[2]
+        if cached is not None and d_max <= cached[1]:
+            if cached[0] == source.h:
+                return cached[2]
+            if self._adaptive and abs(source.h - cached[0]) <= HEIGHT_REUSE_RTOL * max(
+                    cached[0], HEIGHT_REUSE_FLOOR):
+                return cached[2]
         d_cover = 1.25 * d_max + 10.0
         table = tabulate_propagation(source.h, self.params.receiver_height, d_cover,
                                      self.propagation, self.params.n_distance,
@@ -526,7 +665,8 @@ class NoiseModel:
         terms = source_terms(names, self.f, source, jet, engine, airframe,
                              jet_method=self.params.source_method,
                              fan_geometry=self.params.fan_geometry)
-        self._step_terms(t, dt, source, names, terms, phase, final_segment)
+        self._step_terms(t, dt, source, names, terms, phase, final_segment,
+                         source_inputs(source, jet, engine, airframe))
         if "jet_mixing" in names and is_silent(jet.jet_velocity, source.Mach, source.T_amb):
             self.silent_source_steps += 1
 
@@ -552,7 +692,7 @@ class NoiseModel:
             The step belongs to the procedure's final steady segment.
         """
         self._step_terms(t, dt, source, ("spectrum",), [(0, None, spectrum)], phase,
-                         final_segment)
+                         final_segment, None)
 
     def _start_sources(self, names):
         if self.source_names is None:
@@ -566,9 +706,33 @@ class NoiseModel:
             raise ModelRangeError(f"sources {tuple(names)} differ from those of the earlier "
                                   f"steps {self.source_names}")
 
+    def _source_table(self, terms, n_s, position, axis, inputs):
+        """(source table, observer terms) of a step.  Every-step sampling: the methods at the
+        table's angles and the observers' exact angles.  Adaptive sampling: the table is kept
+        while every input of the source methods stays within SOURCE_REUSE_RTOL of the values
+        it was built with (``inputs``, :func:`source_inputs`; None: never kept), and the
+        observers take their spectra from the table, linear in mean-square pressure between
+        its angle nodes (:class:`_TableSpectrum`)."""
+        p = self.params
+        if not self._adaptive:
+            terms = self._presample(terms, position, axis)
+            return tabulate_source_terms(terms, n_s, self.f.size, p.n_theta), terms
+        cached = self._source_cache
+        if (inputs is not None and cached is not None and cached[0].shape == inputs.shape
+                and np.all(np.abs(inputs - cached[0]) <= SOURCE_REUSE_RTOL * np.abs(cached[0]))):
+            table_s = cached[1]
+            self.source_reuses += 1
+        else:
+            table_s = tabulate_source_terms(terms, n_s, self.f.size, p.n_theta)
+            self._source_cache = (inputs, table_s) if inputs is not None else None
+        obs_terms = [(s_i, c, _TableSpectrum(table_s, k))
+                     for k, (s_i, c) in enumerate(zip(table_s.source, table_s.azimuth))]
+        return table_s, obs_terms
+
     def _step_terms(self, t: float, dt: float, source: SourceState, names, terms, phase: int,
-                    final_segment: bool) -> None:
-        """One emission step of the sources ``names`` given as kernel terms."""
+                    final_segment: bool, inputs: np.ndarray | None) -> None:
+        """One emission step of the sources ``names`` given as kernel terms; ``inputs`` the
+        source methods' inputs (:func:`source_inputs`) or None."""
         phase = int(phase)
         if not (np.isfinite(t) and np.isfinite(dt) and dt > 0.0):
             raise ModelRangeError(f"emission step t = {t} s, dt = {dt} s: need finite t, dt > 0")
@@ -583,15 +747,21 @@ class NoiseModel:
         down = body_z_axis(source.phi, source.theta, source.psi)
         position, velocity = source.position, source.velocity
         n_s = len(names)
-        terms = self._presample(terms, position, axis)
-        table_s = tabulate_source_terms(terms, n_s, self.f.size, p.n_theta)
+        table_s, terms = self._source_table(terms, n_s, position, axis, inputs)
         table_p = self._propagation_table(source)
         fused = None
         if p.kernel == "compiled":
+            term = self._term_cache
+            if term is None or term[0] is not table_s or term[1] is not table_p:
+                r_far = float(np.float32(p.far_field_distance))  # as compiled_inputs
+                term = (table_s, table_p, term_table(self._table_cache[0], hr, table_s, table_p,
+                                                     r_far))
+                self._term_cache = term
             fused = compiled_inputs(hr, position, axis, down, velocity, self.sound_speed,
-                                    table_s, table_p, far_field_distance=p.far_field_distance)
+                                    table_s, table_p, far_field_distance=p.far_field_distance,
+                                    term=term[2])
             # the receiver lines lie inside the grid's rectangle
-            check_compiled_coverage(fused, self._grid_x, self._grid_y)
+            check_compiled_coverage(fused, *self._grid_bounds)
             lv = ll = None
         else:
             lv = grid_source_levels(self._grid_x, self._grid_y, hr, position, axis, down,
@@ -613,7 +783,8 @@ class NoiseModel:
                if k not in self._footprints and t >= t_f - 1e-9]
         if fused is not None:
             la_step_max, la_grid = self._accumulate_compiled(fused, t, dt, phase_grid,
-                                                             phase_line, bool(due))
+                                                             phase_line, bool(due), phase,
+                                                             source, table_s.power)
         else:
             self.grid_metrics.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
             for k, acc in enumerate(self._source_grid):
@@ -644,6 +815,9 @@ class NoiseModel:
                 acc.update(t, dt, ob.energy[k], ob.r1, ob.doppler, c)
             self._obs_exposure.append(10.0 ** (ob.LA / 10.0) * dt * ob.doppler)
             self._obs_t_reception.append(t + ob.r1 / self.sound_speed)
+            self._obs_history.add(self._obs_t_reception[-1], ob.LA,
+                                  metrics.level_from_energy(total_p2.sum(axis=1) / P_REF**2),
+                                  self._obs_exposure[-1])
             self._obs_LA.append(ob.LA)
             self._obs_source_LA.append(metrics.level_from_energy(ob.energy))
             self._obs_OASPL.append(metrics.level_from_energy(total_p2.sum(axis=1) / P_REF**2))
@@ -662,29 +836,103 @@ class NoiseModel:
         return [(s, c, _Presampled(fn, theta_table, theta_obs)) for s, c, fn in terms]
 
     def _accumulate_compiled(self, fused, t: float, dt: float, phase_grid, phase_line,
-                             keep_levels: bool):
+                             keep_levels: bool, phase: int = 1, source: SourceState | None = None,
+                             terms_power: np.ndarray | None = None):
         """Grid and receiver-line update of one step with the fused compiled kernel
-        (:func:`enoise.noise.compiled.source_step`): returns (largest grid LA of the step [dB],
-        the grid LA (n,) when ``keep_levels`` else None)."""
+        (:func:`enoise.noise.compiled.source_step`, or with adaptive receiver sampling
+        :func:`enoise.noise.compiled.adaptive_step`): returns (largest grid LA of the step
+        [dB] (of the receivers evaluated), the grid LA (n,) when ``keep_levels`` else None)."""
         from .compiled import source_step
 
         floor = 10.0 ** (LEVEL_FLOOR_DB / 10.0)
         inv_c = 1.0 / self.sound_speed
         la_grid = np.empty(self._grid_x.size if keep_levels else 0)
-        stats = source_step(self._grid_x, self._grid_y, *fused.args(), float(t), float(dt),
-                            inv_c, floor, self.grid_metrics.rows, phase_grid.rows,
-                            self._source_grid_rows, self.near_field, la_grid)
+        lines = bool(self.params.receiver_lines)
+        if self._adaptive:
+            sweep = self._adaptive_step_data(t, dt, phase, source, terms_power)
+            force = keep_levels or sweep[2]
+            stats = self._run_adaptive("grid", fused, t, dt, phase_grid, la_grid, sweep, force)
+            if lines:
+                self._run_adaptive("line", fused, t, dt, phase_line, np.empty(0), sweep, force)
+            self._last_inputs = (fused, float(t), float(dt), phase)
+        else:
+            stats = source_step(self._grid_x, self._grid_y, *fused.args(), float(t), float(dt),
+                                inv_c, floor, self.grid_metrics.rows, phase_grid.rows,
+                                self._source_grid_rows, self.near_field, la_grid)
+            self.grid_evaluations += self._grid_x.size
+            if lines:
+                n_line = self._line_points[0].size
+                source_step(self._line_points[0], self._line_points[1], *fused.args(),
+                            float(t), float(dt), inv_c, floor, self.line_metrics.rows,
+                            phase_line.rows, np.zeros((3, 0, n_line)),
+                            np.zeros(n_line, dtype=bool), np.empty(0))
         self.grid_metrics.steps += 1
         phase_grid.steps += 1
-        if self.params.receiver_lines:
-            n_line = self._line_points[0].size
-            source_step(self._line_points[0], self._line_points[1], *fused.args(), float(t),
-                        float(dt), inv_c, floor, self.line_metrics.rows, phase_line.rows,
-                        np.zeros((3, 0, n_line)), np.zeros(n_line, dtype=bool), np.empty(0))
+        if lines:
             self.line_metrics.steps += 1
             phase_line.steps += 1
         la_max = float(stats[0]) if self._grid_x.size else LEVEL_FLOOR_DB
         return la_max, (la_grid if keep_levels else None)
+
+    def _adaptive_step_data(self, t, dt, phase, source, terms_power):
+        """(sweep_distance, sweep_common, phase changed, skipped-steps phase) of a step with
+        adaptive receiver sampling (enoise.noise.sampling), the steps recorded in the
+        schedules."""
+        from .sampling import ReceiverSchedule, StepSweep
+
+        p = self.params
+        if not self._schedules:
+            n_s = self._source_grid_rows.shape[1]
+            self._sweep = StepSweep(p.sampling_angle, p.sampling_level)
+            self._schedules = {"grid": ReceiverSchedule(self._grid_x.size, n_s),
+                               "line": ReceiverSchedule(self._line_points[0].size, 0)}
+        for sched in self._schedules.values():
+            sched.add_step(float(t), float(dt))
+        axes = (body_x_axis(source.phi, source.theta, source.psi),
+                body_z_axis(source.phi, source.theta, source.psi))
+        speed = float(np.linalg.norm(source.velocity))
+        sweep_distance, sweep_common = self._sweep.step(speed, float(dt), axes, terms_power,
+                                                        self.propagation.weighting)
+        previous = self._previous_phase
+        changed = previous is not None and previous != phase
+        self._previous_phase = phase
+        return sweep_distance, sweep_common, changed, previous if changed else phase
+
+    def _run_adaptive(self, which, fused, t, dt, phase_acc, la_out, sweep, force):
+        """:func:`enoise.noise.compiled.adaptive_step` on the grid (``which`` "grid") or the
+        receiver lines ("line"); ``sweep`` from :meth:`_adaptive_step_data`."""
+        from .compiled import adaptive_step
+
+        sched = self._schedules[which]
+        if which == "grid":
+            x, y, rows, sources, near = (self._grid_x, self._grid_y, self.grid_metrics.rows,
+                                         self._source_grid_rows, self.near_field)
+        else:
+            x, y, rows = self._line_points[0], self._line_points[1], self.line_metrics.rows
+            sources, near = np.zeros((3, 0, x.size)), np.zeros(x.size, dtype=bool)
+        skipped = self._phase_accumulators(sweep[3])[0 if which == "grid" else 2]
+        stats = adaptive_step(x, y, *fused.args(), float(t), float(dt), 1.0 / self.sound_speed,
+                              10.0 ** (LEVEL_FLOOR_DB / 10.0), rows, phase_acc.rows,
+                              skipped.rows, sources, near, la_out, sched.steps - 1,
+                              sched.prefix_dt, sched.prefix_tdt, sched.step_time,
+                              sched.last_step, sched.last_g, sched.sweep, sweep[0], sweep[1],
+                              bool(force))
+        if which == "grid":
+            self.grid_evaluations += int(stats[2])
+        return stats
+
+    def finish(self) -> None:
+        """Account for the emission steps not yet evaluated at some receivers (adaptive
+        receiver sampling): every such receiver is evaluated with the last step's source and
+        the steps in between interpolated.  Idempotent; called by :meth:`result`."""
+        if self._last_inputs is None:
+            return
+        fused, t, dt, phase = self._last_inputs
+        accumulators = self._phase_accumulators(phase)
+        for which, acc in (("grid", accumulators[0]), ("line", accumulators[2])):
+            if self._schedules[which].pending():
+                self._run_adaptive(which, fused, t, dt, acc, np.empty(0),
+                                   (0.0, 0.0, False, phase), True)
 
     def _phase_accumulators(self, phase: int):
         """(grid, observer, line) GridMetrics of a phase, created at its first step."""
@@ -765,8 +1013,18 @@ class NoiseModel:
         speed = float(np.hypot(vx, vy))
         if speed <= 0.0:
             return 0.0
-        along = ((self._grid_x - source_x) * (vx / speed) + (self._grid_y - source_y) * (vy / speed))
-        return float(np.count_nonzero(along <= 0.0)) / max(along.size, 1)
+        # per grid row y_j: the nodes x_i with (x_i - sx) ux + (y_j - sy) uy <= 0
+        x = np.asarray(self.params.grid.x, dtype=np.float32).astype(float)
+        y = np.asarray(self.params.grid.y, dtype=np.float32).astype(float)
+        ux, uy = vx / speed, vy / speed
+        offset = (y - source_y) * uy
+        if ux == 0.0:
+            behind = np.where(offset <= 0.0, x.size, 0)
+        elif ux > 0.0:
+            behind = np.searchsorted(x, source_x - offset / ux, side="right")
+        else:
+            behind = x.size - np.searchsorted(x, source_x - offset / ux, side="left")
+        return float(np.sum(behind)) / max(x.size * y.size, 1)
 
     # ------------------------------------------------------------------ outputs
     @property
@@ -791,18 +1049,21 @@ class NoiseModel:
         oaspl = np.full(n_obs, LEVEL_FLOOR_DB)
         la_max = np.full(n_obs, LEVEL_FLOOR_DB)
         sel = np.full(n_obs, LEVEL_FLOOR_DB)
-        if self._obs_LA:
-            tr = np.array(self._obs_t_reception)
-            la_hist = np.array(self._obs_LA)
-            oa_hist = np.array(self._obs_OASPL)
-            received = tr <= t
-            la_max = np.max(np.where(received, la_hist, LEVEL_FLOOR_DB), axis=0)
-            sel = metrics.level_from_energy(
-                np.sum(np.where(received, np.array(self._obs_exposure), 0.0), axis=0)
-                / metrics.SEL_REFERENCE_DURATION)
+        hist = self._obs_history
+        if hist.n:
+            # reception times increase along the samples (subsonic source): the samples
+            # received by t are a prefix, whose running maximum and sum are kept
+            n = hist.n
+            exposure = np.zeros(n_obs)
             for k in range(n_obs):  # at most 8 observers
-                la[k] = metrics.level_at_reception_time(tr[:, k], la_hist[:, k], t)
-                oaspl[k] = metrics.level_at_reception_time(tr[:, k], oa_hist[:, k], t)
+                tr = hist.t_reception[:n, k]
+                m = int(np.searchsorted(tr, t, side="right"))
+                if m:
+                    la_max[k] = hist.LA_running_max[m - 1, k]
+                    exposure[k] = hist.exposure_running_sum[m - 1, k]
+                la[k] = metrics.level_at_reception_time(tr, hist.LA[:n, k], t)
+                oaspl[k] = metrics.level_at_reception_time(tr, hist.OASPL[:n, k], t)
+            sel = metrics.level_from_energy(exposure / metrics.SEL_REFERENCE_DURATION)
             la_max = np.maximum(la_max, la)  # the interpolated level arriving now counts
         return {"LA": la, "OASPL": oaspl, "LA_max": la_max, "SEL": sel}
 
@@ -826,6 +1087,7 @@ class NoiseModel:
         ``metadata`` (JSON string: parameters, units, steps, ``far_field_distance_m``,
         ``near_field_receivers``, ``near_field_observers``, ``silent_source_steps``).
         """
+        self.finish()
         p = self.params
         shape = p.grid.shape
         n_obs = p.observers.count
@@ -847,6 +1109,11 @@ class NoiseModel:
             "near_field_receivers": int(self.near_field.sum()),
             "near_field_observers": int(self.obs_near_field.sum()),
             "silent_source_steps": self.silent_source_steps,
+            "receiver_sampling": "adaptive" if self._adaptive else "every_step",
+            "grid_evaluations": self.grid_evaluations,
+            "source_table_reuses": self.source_reuses,
+            "grid_evaluation_share": (self.grid_evaluations
+                                      / max(self.steps * self._grid_x.size, 1)),
             "phase_names": {str(k): self.phase_name(k) for k in sorted(self._phase_metrics)},
             "footprint_complete": self.footprint_complete,
             "footprint_completion_time_s": self.completion_time,

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from enoise.noise.footprint_completion import LOWEST_LEVEL_OF_INTEREST, SEL_TOLERANCE
 from enoise.noise.kernel import LEVEL_FLOOR_DB
-from enoise.noise.model import FAR_FIELD_DISTANCE, NoiseParameters
+from enoise.noise.model import (FAR_FIELD_DISTANCE, SAMPLING_ANGLE, SAMPLING_LEVEL,
+                                NoiseParameters)
 from enoise.noise.sources import SOURCE_NAMES, FanGeometry
 
 from . import Variable
@@ -87,6 +88,12 @@ REAL_PARAMETERS = {
     "far_field_distance": ("m", FAR_FIELD_DISTANCE,
                            "far-field distance of the jet source model, 1..1000 m (30): closer "
                            "receivers are evaluated at it and flagged near_field"),
+    "sampling_angle": ("rad", SAMPLING_ANGLE,
+                       "adaptive receiver sampling: largest emission-angle change between two "
+                       "evaluations of a receiver, 0.001..0.2 rad (2 deg)"),
+    "sampling_level": ("dB", SAMPLING_LEVEL,
+                       "adaptive receiver sampling: largest change of the source level at 1 m "
+                       "between two evaluations of a receiver, 0.01..3 dB (0.5)"),
     "lowest_level": ("dB", LOWEST_LEVEL_OF_INTEREST,
                      "lowest level of interest of the footprint-completion test (65 dB(A))"),
     "sel_tolerance": ("dB", SEL_TOLERANCE,
@@ -120,6 +127,9 @@ def variables() -> list[Variable]:
                  "fan source: the fan has inlet guide vanes"),
         Variable("kernel", "String", "parameter", "", "compiled",
                  "grid kernel: compiled (numba, default) or reference (numpy)"),
+        Variable("receiver_sampling", "String", "parameter", "", "adaptive",
+                 "grid receivers evaluated per step: adaptive (default) or every_step "
+                 "(the reference path)"),
         Variable("absorption", "String", "parameter", "", "iso9613_1",
                  "atmospheric absorption: iso9613_1, sae_arp866a or none"),
         Variable("ground", "Boolean", "parameter", "", True,

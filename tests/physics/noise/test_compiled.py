@@ -70,13 +70,16 @@ def test_compiled_levels_match_reference_and_exact(hs):
     assert np.max(np.abs(fast.LA - ex.LA)) <= 0.2
 
 
-def _pass(kernel_name, grid_spacing=200.0, steps=60):
+def _pass(kernel_name, grid_spacing=200.0, steps=60, sampling="every_step"):
     """A climbing pass over the grid (h 50 -> 350 m at 150 m/s), all five sources, two
-    phases, a receiver line and a footprint; returns NoiseModel.result()."""
+    phases, a receiver line and a footprint, every receiver in every step (the kernels
+    compared here; adaptive sampling: tests/physics/noise/test_adaptive_sampling.py);
+    returns NoiseModel.result()."""
     grid = ReceiverGrid(-4000.0, 12000.0, -4000.0, 4000.0, grid_spacing)
     params = NoiseParameters(grid=grid, observers=Observers((2000.0, 6000.0), (0.0, 450.0)),
                              sources=ALL_SOURCES, receiver_lines=(1000.0,),
-                             footprint_times=(10.0,), kernel=kernel_name)
+                             footprint_times=(10.0,), kernel=kernel_name,
+                             receiver_sampling=sampling)
     model = NoiseModel(params)
     dt = 0.5
     for k in range(steps):

@@ -1,0 +1,165 @@
+"""Adaptive receiver sampling (NoiseParameters.receiver_sampling = "adaptive", the default)
+against every-step sampling, the reference path.
+
+References:
+- analytic limits: a source that does not move or change is sampled once per receiver and its
+  SEL is L + 10 lg T exactly (to 1e-9 dB); a level that is linear in energy over time is
+  integrated exactly by the interpolation between evaluations (the rectangle-rule sum of
+  every-step sampling, to 1e-6 relative: the rounding of the float32 tables);
+- the stated bound: between two evaluations of a receiver V dt / r summed over the steps stays
+  <= sampling_angle (to first order: 2 % allowed for the change of r over one step);
+- the accuracy guard: the recorded 250 KCAS take-off (tests/physics/noise/takeoff_track.py)
+  replayed with adaptive sampling at the 0.1 s emission step against every receiver in every
+  step at half that step (0.05 s): LA,max and SEL within 0.2 dB wherever the reference is
+  above 60 dB(A) (receivers flagged near-field excluded: their levels are the far-field law's
+  at far_field_distance, not a prediction), and the LA,max and SEL contour areas at
+  65-90 dB(A) within 1 %.  The first 90 s (ground roll, rotation, climbs, level-off) on a
+  400 m grid run in every test session; the complete footprint on the 200 m grid is marked
+  slow.
+"""
+
+import numpy as np
+import pytest
+
+from enoise.noise.model import NoiseModel, NoiseParameters, SourceState
+from enoise.noise.receivers import Observers, ReceiverGrid
+from enoise.post.contour_geometry import contour_geometry
+from .takeoff_track import replay
+
+#: Agreement of adaptive and every-step sampling on the take-off [dB] (LA,max and SEL) and of
+#: the contour areas [-], where the reference is above GUARD_LEVEL [dB(A)].
+GUARD_DB = 0.2
+GUARD_AREA = 0.01
+GUARD_LEVEL = 60.0
+CONTOUR_LEVELS = (65.0, 70.0, 75.0, 80.0, 85.0, 90.0)
+OBSERVERS = Observers(x=(6500.0, 2500.0, 0.0, 10000.0), y=(0.0, 450.0, 450.0, 0.0))
+
+
+def _flat_spectrum(level_db_at_1m):
+    """Omnidirectional spectrum: every band the same mean-square pressure at 1 m."""
+    p2 = (2e-5) ** 2 * 10.0 ** (level_db_at_1m / 10.0)
+
+    def spectrum(theta):
+        return np.full((np.asarray(theta).size, 24), p2)
+    return spectrum
+
+
+def _source(x=0.0, vx=0.0, h=300.0):
+    return SourceState(x, 0.0, h, vx, 0.0, 0.0, 0.0, 0.0, 0.0, abs(vx) / 340.3, 101325.0,
+                       288.15)
+
+
+def _model(sampling, spacing=500.0, **kw):
+    grid = ReceiverGrid(-3000.0, 3000.0, -2000.0, 2000.0, spacing, height=1.2)
+    return NoiseModel(NoiseParameters(grid=grid, sources=("jet_mixing",),
+                                      receiver_sampling=sampling, **kw))
+
+
+def test_still_source_is_sampled_once_and_integrated_exactly():
+    """A source that neither moves nor changes: each receiver evaluated in the first step and
+    at the end of the run only; SEL = LA + 10 lg T (T = 20 s) to 1e-9 dB, as every-step
+    sampling."""
+    spectrum = _flat_spectrum(120.0)
+    runs = {}
+    for sampling in ("adaptive", "every_step"):
+        m = _model(sampling)
+        for k in range(1, 201):
+            m.step_spectrum(0.1 * k, 0.1, _source(), spectrum)
+        runs[sampling] = (m, m.result())
+    m, r = runs["adaptive"]
+    n = m.params.grid.count
+    assert m.grid_evaluations == 2 * n
+    np.testing.assert_allclose(r["SEL"], r["LA_max"] + 10.0 * np.log10(20.0), atol=1e-9)
+    np.testing.assert_allclose(r["SEL"], runs["every_step"][1]["SEL"], atol=1e-9)
+    np.testing.assert_allclose(r["LA_max"], runs["every_step"][1]["LA_max"], atol=1e-12)
+
+
+def test_linear_energy_ramp_is_integrated_exactly():
+    """A still source whose energy grows linearly in time (1 + k/10 per step): the sweep of
+    the source level forces evaluations now and then; the interpolated exposure equals the
+    every-step rectangle sum to 1e-6 relative (the rounding of the kernel's float32 tables)."""
+    runs = {}
+    for sampling in ("adaptive", "every_step"):
+        m = _model(sampling, sampling_level=3.0)
+        for k in range(1, 101):
+            m.step_spectrum(0.1 * k, 0.1, _source(), _flat_spectrum(100.0 + 10.0 * np.log10(1.0 + k / 10.0)))
+        runs[sampling] = (m, m.result())
+    m, r = runs["adaptive"]
+    assert m.params.grid.count < m.grid_evaluations < 0.5 * 100 * m.params.grid.count
+    ref = runs["every_step"][1]
+    np.testing.assert_allclose(10.0 ** (r["SEL"] / 10.0), 10.0 ** (ref["SEL"] / 10.0), rtol=1e-6)
+    np.testing.assert_allclose(r["LA_max"], ref["LA_max"], atol=1e-5)
+
+
+def test_evaluation_intervals_respect_the_angle_bound():
+    """Straight level pass at 100 m/s, 300 m up: between two evaluations of a receiver,
+    sum V dt / r <= sampling_angle (2 % allowed for the change of r within a step); the
+    receivers far from the track are evaluated far less often than every step."""
+    m = _model("adaptive", spacing=250.0)
+    spectrum = _flat_spectrum(130.0)
+    gx, gy = m.params.grid.points()
+    swept = np.zeros(gx.size)
+    worst = 0.0
+    last = np.full(gx.size, -1)
+    for k in range(1, 401):
+        x = -2000.0 + 10.0 * k
+        m.step_spectrum(0.1 * k, 0.1, _source(x=x, vx=100.0), spectrum)
+        r = np.sqrt((gx - x) ** 2 + gy**2 + (300.0 - 1.2) ** 2)
+        evaluated = m._schedules["grid"].last_step == k - 1
+        swept[~evaluated] += 10.0 / r[~evaluated]
+        worst = max(worst, float(swept[evaluated & (last >= 0)].max(initial=0.0)))
+        swept[evaluated] = 0.0
+        last[evaluated] = k
+    assert worst <= 1.02 * m.params.sampling_angle
+    assert m.grid_evaluations < 0.35 * 400 * gx.size
+
+
+def test_parameters_are_checked():
+    """sampling_angle, sampling_level and receiver_sampling are refused outside their ranges,
+    naming the parameter."""
+    grid = ReceiverGrid(0.0, 1000.0, 0.0, 1000.0, 500.0)
+    from enoise.errors import ModelRangeError
+
+    for kw, name in (({"sampling_angle": 0.5}, "sampling_angle"),
+                     ({"sampling_level": 0.0}, "sampling_level"),
+                     ({"receiver_sampling": "sometimes"}, "receiver_sampling")):
+        with pytest.raises(ModelRangeError, match=name):
+            NoiseParameters(grid=grid, **kw)
+
+
+def _guard(spacing: float, t_end: float | None):
+    grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, spacing, height=1.2)
+    fast_model = replay(NoiseParameters(grid=grid, observers=OBSERVERS), every=2, t_end=t_end)
+    ref_model = replay(NoiseParameters(grid=grid, observers=OBSERVERS,
+                                       receiver_sampling="every_step"), every=1, t_end=t_end,
+                       stop_on_complete=t_end is None)
+    fast, ref = fast_model.result(), ref_model.result()
+    valid = ~ref["near_field"]
+    for key in ("LA_max", "SEL"):
+        loud = (ref[key] > GUARD_LEVEL) & valid
+        assert loud.sum() > 100
+        worst = float(np.max(np.abs(fast[key] - ref[key])[loud]))
+        assert worst <= GUARD_DB, f"{key}: {worst:.3f} dB"
+        for level in CONTOUR_LEVELS:
+            a_ref = contour_geometry(ref["x"], ref["y"], ref[key], level).area_km2
+            a_fast = contour_geometry(fast["x"], fast["y"], fast[key], level).area_km2
+            assert a_ref > 0.0
+            assert abs(a_fast / a_ref - 1.0) <= GUARD_AREA, f"{key} {level}: {a_fast} vs {a_ref}"
+    # the observers' levels (exact propagation, source from the table) agree as well
+    np.testing.assert_allclose(fast["obs_LA_max"], ref["obs_LA_max"], atol=GUARD_DB)
+    np.testing.assert_allclose(fast["obs_SEL"], ref["obs_SEL"], atol=GUARD_DB)
+    return fast_model, ref_model
+
+
+def test_takeoff_first_90s_within_the_guard():
+    """Accuracy guard on the first 90 s of the take-off, 400 m grid (module docstring)."""
+    fast, _ = _guard(400.0, 90.0)
+    assert fast.grid_evaluations < 0.4 * fast.steps * fast.params.grid.count
+
+
+@pytest.mark.slow
+def test_complete_takeoff_footprint_within_the_guard():
+    """Accuracy guard on the complete take-off footprint, 200 m grid (module docstring)."""
+    fast, ref = _guard(200.0, None)
+    assert fast.footprint_complete
+    assert fast.grid_evaluations < 0.2 * fast.steps * fast.params.grid.count
