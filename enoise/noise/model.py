@@ -885,7 +885,7 @@ class NoiseModel:
             n_s = self._source_grid_rows.shape[1]
             self._sweep = StepSweep(p.sampling_angle, p.sampling_level)
             self._schedules = {"grid": ReceiverSchedule(self._grid_x.size, n_s),
-                               "line": ReceiverSchedule(self._line_points[0].size, 0)}
+                               "line": ReceiverSchedule(self._line_points[0].size, n_s)}
         for sched in self._schedules.values():
             sched.add_step(float(t), float(dt))
         axes = (body_x_axis(source.phi, source.theta, source.psi),
@@ -911,6 +911,9 @@ class NoiseModel:
             x, y, rows = self._line_points[0], self._line_points[1], self.line_metrics.rows
             sources, near = np.zeros((3, 0, x.size)), np.zeros(x.size, dtype=bool)
         skipped = self._phase_accumulators(sweep[3])[0 if which == "grid" else 2]
+        if sched.last_g.shape != (1 + fused.n_sources, x.size):  # the kernel does not check
+            raise ModelRangeError(f"adaptive sampling: state of shape {sched.last_g.shape} for "
+                                  f"{fused.n_sources} sources and {x.size} receivers")
         stats = adaptive_step(x, y, *fused.args(), float(t), float(dt), 1.0 / self.sound_speed,
                               10.0 ** (LEVEL_FLOOR_DB / 10.0), rows, phase_acc.rows,
                               skipped.rows, sources, near, la_out, sched.steps - 1,
