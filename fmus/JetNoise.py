@@ -20,7 +20,7 @@ initialisation with the allowed names.  The parameter ``kernel`` chooses the gri
 ``compiled`` (default, enoise.noise.compiled) or ``reference`` (the numpy kernel); another value
 is refused at initialisation naming the two.  ``receiver_sampling`` chooses which grid
 receivers a step evaluates: ``adaptive`` (default, enoise.noise.sampling; bounds
-``sampling_angle`` and ``sampling_level``) or ``every_step`` (the reference path).
+``sampling_angle``, ``sampling_level`` and ``sampling_error``) or ``every_step`` (the reference path).
 Bad parameters are refused at initialisation (fmi2Fatal) and bad inputs at the step
 (fmi2Discard, enoise_fmi.guard), each after logging the reason; soft validity limits of
 the source methods are logged as warnings once per limit (the first time, with the value),
@@ -107,6 +107,7 @@ class JetNoise(Fmi2Slave):
                                receiver_sampling=str(self.receiver_sampling),
                                sampling_angle=self.sampling_angle,
                                sampling_level=self.sampling_level,
+                               sampling_error=self.sampling_error,
                                phase_names=tuple(v.strip() for v in str(self.phase_names).split(";")),
                                receiver_lines=_numbers("receiver_lines_y", self.receiver_lines_y),
                                footprint_times=_numbers("footprint_times", self.footprint_times),

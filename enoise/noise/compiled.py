@@ -91,7 +91,8 @@ if _ContentCacheLocator not in _caching.CacheImpl._locator_classes:
 @njit(cache=True, fastmath=False)
 def _receiver(k, rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent, es):
     """Energies at receiver k: fills es[0..n_s-1] (per source, >= 0) and returns
-    (total energy >= 0, r1 [m], doppler, near flag); es has n_s entries."""
+    (total energy >= 0, r1 [m], doppler, near flag, fractional emission-angle node of the
+    table); es has n_s entries."""
     sx, sy, dh = geo[0], geo[1], geo[2]
     dx = np.float64(rx[k]) - sx
     dy = np.float64(ry[k]) - sy
@@ -143,7 +144,7 @@ def _receiver(k, rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, s
             es[s] = 0.0
     if total < 0.0:
         total = 0.0
-    return total, r1, doppler, near
+    return total, r1, doppler, near, ft
 
 
 @njit(cache=True, fastmath=False)
@@ -199,8 +200,8 @@ def source_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, si
         la_hi = 10.0 * math.log10(floor)
         dop_lo = 1.0
         for k in range(c * CHUNK, min((c + 1) * CHUNK, n)):
-            total, r1, doppler, is_near = _receiver(k, rx, ry, geo, table, n_theta, n_nodes,
-                                                    term_source, term_node, silent, es)
+            total, r1, doppler, is_near, _ = _receiver(k, rx, ry, geo, table, n_theta, n_nodes,
+                                                       term_source, term_node, silent, es)
             if total < floor:
                 total = floor
             la = 10.0 * math.log10(total)
@@ -256,8 +257,8 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     for c in range(n_chunks):
         es = np.empty(n_sources, dtype=np.float64)
         for k in range(c * CHUNK, min((c + 1) * CHUNK, n)):
-            total, r1, dop, is_near = _receiver(k, rx, ry, geo, table, n_theta, n_nodes,
-                                                term_source, term_node, silent, es)
+            total, r1, dop, is_near, _ = _receiver(k, rx, ry, geo, table, n_theta, n_nodes,
+                                                   term_source, term_node, silent, es)
             LA[k] = 10.0 * math.log10(max(total, floor))
             for s in range(n_sources):
                 energy[s, k] = es[s]
@@ -283,13 +284,18 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 #   - the source's A-weighted level at 1 m changes by at most dL_i (dB) at every emission angle.
 #
 # The sweep  s_k = sum over steps since the last evaluation of
-#   (V_i dt_i / r_k,i + beta_i) / angle_step + dL_i / level_step
+#   (V_i dt_i / r_k,i + beta_i) / angle_step_k + dL_i / level_step
 # is kept per receiver; the receiver is evaluated at the step after which one more step like
 # the present one would take s_k above 1.  Between two evaluations, therefore, the emission
-# angle changes by at most angle_step, the distance by at most a factor exp(angle_step) and
-# the source level by at most level_step (to first order in the change of the rates over one
-# step).  A forced step evaluates every receiver (flight-phase changes, kept footprints, the
-# end of the run).
+# angle changes by at most angle_step_k, the distance by at most a factor exp(angle_step_k)
+# and the source level by at most level_step (to first order in the change of the rates over
+# one step).  A jump (the body axes or the source changing by much in one step, e.g. a
+# re-trim) would leave the last sample before it unevaluated: the receivers whose sweep the
+# jump takes above 1 are first evaluated at the previous step, with its inputs (catch-up).
+# angle_step_k is set at each evaluation from the source's directivity around the
+# receiver's emission angle (enoise.noise.sampling.angle_steps: the interpolation error of a
+# parabolic peak stays within a set budget).  A forced step evaluates every receiver
+# (flight-phase changes, kept footprints, the end of the run).
 # ---------------------------------------------------------------------------------------------
 
 
@@ -297,7 +303,8 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent,
                   n_sources, t, dt, inv_c, floor, total_acc, phase_acc, skipped_phase_acc,
                   source_acc, near, la_out, step_index, prefix_dt, prefix_tdt, step_time,
-                  last_step, last_g, sweep, sweep_distance, sweep_common, force):
+                  last_step, last_g, sweep, inverse_step, inverse_step_table, v_dt, beta,
+                  level_sweep, force, catch_up):
     """One emission step with adaptive receiver sampling (section comment above).
 
     Arguments as :func:`source_step` up to ``la_out`` (``la_out`` is written only for the
@@ -318,12 +325,24 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
         Doppler-weighted energies of the last evaluation (total, then each source); updated.
     sweep : float64 (n,)
         The sweep s_k since the last evaluation; updated.
-    sweep_distance : float
-        V_b dt_b / angle_step [m]: the geometric sweep of this step is sweep_distance / r_k.
-    sweep_common : float
-        beta_b / angle_step + dL_b / level_step [-] of this step.
+    inverse_step : float64 (n,)
+        1 / angle_step of each receiver [1/rad], set at its evaluation from
+        ``inverse_step_table`` at its emission angle; updated.
+    inverse_step_table : float64 (n_theta,)
+        1 / angle_step [1/rad] at the table's emission-angle nodes.
+    v_dt : float
+        V_b dt_b [m]: the geometric sweep of this step is v_dt / r_k (rad).
+    beta : float
+        Turn of the body axes in this step [rad].
+    level_sweep : float
+        dL_b / level_step [-] of this step.
     force : bool
         Evaluate every receiver not yet evaluated in this step.
+    catch_up : bool
+        This is the previous step b - 1 again, before step b, whose increments (``v_dt``,
+        ``beta``, ``level_sweep``) are given: evaluate the receivers whose sweep that step
+        would take above 1 at once (a jump of the body axes or the source: the last sample
+        before it is kept), the others untouched.
 
     Returns
     -------
@@ -355,13 +374,18 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 dx = np.float64(rx[k]) - sx
                 dy = np.float64(ry[k]) - sy
                 r = max(math.sqrt(dx * dx + dy * dy + dh * dh), r_min)
-                inc = sweep_distance / r + sweep_common
+                inc = (v_dt / r + beta) * inverse_step[k] + level_sweep
                 s = sweep[k] + inc
-                if s + inc <= 1.0:
+                if catch_up:
+                    if s <= 1.0:
+                        continue
+                elif s + inc <= 1.0:
                     sweep[k] = s
                     continue
-            total, r1, doppler, is_near = _receiver(k, rx, ry, geo, table, n_theta, n_nodes,
-                                                    term_source, term_node, silent, es)
+            total, r1, doppler, is_near, ft = _receiver(k, rx, ry, geo, table, n_theta,
+                                                        n_nodes, term_source, term_node, silent,
+                                                        es)
+            inverse_step[k] = inverse_step_table[min(int(ft + 0.5), n_theta - 1)]
             if total < floor:
                 total = floor
             la = 10.0 * math.log10(total)

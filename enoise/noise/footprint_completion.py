@@ -175,17 +175,27 @@ def future_angle_bound(receiver_x, receiver_y, receiver_height: float, source_po
     return np.arccos(np.clip(np.maximum(cos_now, cos_inf), -1.0, 1.0))
 
 
+def incompleteness(la_ub: np.ndarray, tail: np.ndarray, LA_max: np.ndarray,
+                   exposure: np.ndarray, lowest_level: float = LOWEST_LEVEL_OF_INTEREST,
+                   sel_tolerance: float = SEL_TOLERANCE) -> np.ndarray:
+    """Per receiver, how far the completion test of the module docstring is from passing
+    [dB]: the larger of ``la_ub - max(LA_max, lowest_level)`` and ``SEL_with_tail -
+    max(SEL + sel_tolerance, lowest_level)``; the receiver's footprint is complete where this
+    is < 0."""
+    level = la_ub - np.maximum(LA_max, lowest_level)
+    total = 10.0 * np.log10(np.maximum(exposure + tail, 1e-30))
+    sel = 10.0 * np.log10(np.maximum(exposure, 1e-30))
+    return np.maximum(level, total - np.maximum(sel + sel_tolerance, lowest_level))
+
+
 def footprint_complete(la_ub: np.ndarray, tail: np.ndarray, LA_max: np.ndarray,
                        exposure: np.ndarray, lowest_level: float = LOWEST_LEVEL_OF_INTEREST,
                        sel_tolerance: float = SEL_TOLERANCE) -> bool:
     """The completion test of the module docstring for receivers with bounds ``la_ub`` [dB]
     and ``tail`` [p_ref^2 s] and running ``LA_max`` [dB] and ``exposure`` [p_ref^2 s]."""
-    if np.any(la_ub >= np.maximum(LA_max, lowest_level)):
-        return False
-    total = 10.0 * np.log10(np.maximum(exposure + tail, 1e-30))
-    sel = 10.0 * np.log10(np.maximum(exposure, 1e-30))
-    return bool(np.all(total < np.maximum(sel + sel_tolerance, lowest_level)))
+    return not bool(np.any(incompleteness(la_ub, tail, LA_max, exposure, lowest_level,
+                                          sel_tolerance) >= 0.0))
 
 
 __all__ = ["TailBound", "tail_bound", "source_bound", "receding", "future_angle_bound",
-           "footprint_complete", "LOWEST_LEVEL_OF_INTEREST", "SEL_TOLERANCE"]
+           "footprint_complete", "incompleteness", "LOWEST_LEVEL_OF_INTEREST", "SEL_TOLERANCE"]

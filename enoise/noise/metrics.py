@@ -71,16 +71,31 @@ class GridMetrics:
     Attributes
     ----------
     rows : ndarray float64, shape (3, n)
-        ``LA_max`` [dB], ``t_LA_max`` [s] and ``exposure`` [s] as rows (the attributes of
-        those names are views of them), for kernels that update all three in place.
+        ``LA_max`` [dB], ``t_LA_max`` [s] and ``exposure`` [s] as rows (the properties of
+        those names are views of them), for kernels that update all three in place.  The
+        storage is receiver-major (the three values of a receiver adjacent in memory), which
+        a kernel that updates a scattered subset of the receivers reads in one cache line.
     """
 
     def __init__(self, n: int):
-        self.rows = np.zeros((3, n), dtype=float)
+        self.rows = np.zeros((n, 3), dtype=float).T
         self.rows[0] = LEVEL_FLOOR_DB
-        self.LA_max, self.t_LA_max = self.rows[0], self.rows[1]
-        self.exposure = self.rows[2]  # int 10^(LA/10) dt_r [s]
         self.steps = 0
+
+    @property
+    def LA_max(self) -> np.ndarray:
+        """Running LA,max [dB] (a view of ``rows``)."""
+        return self.rows[0]
+
+    @property
+    def t_LA_max(self) -> np.ndarray:
+        """Reception time of LA,max [s] (a view of ``rows``)."""
+        return self.rows[1]
+
+    @property
+    def exposure(self) -> np.ndarray:
+        """Sound exposure int 10^(LA/10) dt_r [s] (a view of ``rows``)."""
+        return self.rows[2]
 
     def update(self, t_emission: float, dt_emission: float, LA, r1, doppler,
                sound_speed: float) -> None:
@@ -103,7 +118,7 @@ class GridMetrics:
         louder = LA > self.LA_max
         self.LA_max[louder] = LA[louder]
         self.t_LA_max[louder] = t_emission + np.asarray(r1, dtype=float)[louder] / sound_speed
-        self.exposure += 10.0 ** (LA / 10.0) * (dt_emission * np.asarray(doppler, dtype=float))
+        self.rows[2] += 10.0 ** (LA / 10.0) * (dt_emission * np.asarray(doppler, dtype=float))
         self.steps += 1
 
     @property
@@ -128,13 +143,34 @@ class EnergyMetrics:
 
     def __init__(self, n: int, rows: np.ndarray | None = None):
         if rows is None:
-            rows = np.empty((3, n), dtype=float)
+            rows = np.empty((n, 3), dtype=float).T
         if rows.shape != (3, n) or rows.dtype != np.float64:
             raise ModelRangeError(f"EnergyMetrics: rows must be float64 of shape (3, {n})")
         rows[0] = _FLOOR_ENERGY
         rows[1:] = 0.0
-        self.energy_max, self.t_LA_max = rows[0], rows[1]
-        self.exposure = rows[2]  # int p^2/p_ref^2 dt_r [s]
+        self.rows = rows
+
+    @classmethod
+    def view(cls, rows: np.ndarray) -> "EnergyMetrics":
+        """The accumulator on existing ``rows`` (3, n), not initialised."""
+        obj = cls.__new__(cls)
+        obj.rows = rows
+        return obj
+
+    @property
+    def energy_max(self) -> np.ndarray:
+        """Largest A-weighted energy [-] (a view of ``rows``)."""
+        return self.rows[0]
+
+    @property
+    def t_LA_max(self) -> np.ndarray:
+        """Reception time of the largest energy [s] (a view of ``rows``)."""
+        return self.rows[1]
+
+    @property
+    def exposure(self) -> np.ndarray:
+        """int p^2/p_ref^2 dt_r [s] (a view of ``rows``)."""
+        return self.rows[2]
 
     def update(self, t_emission: float, dt_emission: float, energy, r1, doppler,
                sound_speed: float) -> None:
@@ -144,7 +180,7 @@ class EnergyMetrics:
         louder = energy > self.energy_max
         self.energy_max[louder] = energy[louder]
         self.t_LA_max[louder] = t_emission + np.asarray(r1, dtype=float)[louder] / sound_speed
-        self.exposure += energy * (dt_emission * np.asarray(doppler, dtype=float))
+        self.rows[2] += energy * (dt_emission * np.asarray(doppler, dtype=float))
 
     @property
     def LA_max(self) -> np.ndarray:
@@ -158,9 +194,9 @@ class EnergyMetrics:
 
 
 def energy_rows(n_sources: int, n: int) -> tuple[np.ndarray, list[EnergyMetrics]]:
-    """Per-source accumulators sharing one array: (storage float64 (3, n_sources, n), one
-    :class:`EnergyMetrics` per source on ``storage[:, k, :]``)."""
-    storage = np.empty((3, n_sources, n), dtype=float)
+    """Per-source accumulators sharing one array: (storage float64 (3, n_sources, n),
+    receiver-major in memory, one :class:`EnergyMetrics` per source on ``storage[:, k, :]``)."""
+    storage = np.empty((n, n_sources, 3), dtype=float).transpose(2, 1, 0)
     return storage, [EnergyMetrics(n, storage[:, k, :]) for k in range(n_sources)]
 
 

@@ -59,12 +59,13 @@ from ..errors import ModelRangeError
 from . import footprint_completion, metrics
 from .geometry import (body_x_axis, body_z_axis, check_source_state, emission_angle,
                        ground_height)
-from .kernel import (KERNELS, LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SpectrumFunction,
+from .kernel import (KERNELS, LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SourceTerms,
+                     SpectrumFunction,
                      check_compiled_coverage, compiled_inputs, exact_source_levels,
                      grid_source_levels, tabulate_propagation, tabulate_source_terms, term_table)
 from .receivers import Observers, ReceiverGrid
-from .sources import (SOURCE_NAMES, AirframeState, EngineNoiseState, FanGeometry, parse_sources,
-                      source_terms)
+from .sources import (SOURCE_NAMES, AirframeState, EngineNoiseState, FanGeometry, method_inputs,
+                      parse_sources, source_terms)
 
 SOURCE_METHODS = ("stone", "sae_arp876")
 ABSORPTION_METHODS = ("iso9613_1", "sae_arp866a", "none")
@@ -83,6 +84,11 @@ F_MAX_LIMIT = 10000.0
 FAR_FIELD_DISTANCE = 30.0
 #: Largest accepted far_field_distance [m] (beyond this the grid near the track is void).
 FAR_FIELD_DISTANCE_MAX = 1000.0
+#: A step whose common sweep increment (body-axes turn and source-level change) exceeds this
+#: is a jump: receivers are first caught up at the previous step (compiled.adaptive_step).
+JUMP_SWEEP = 0.25
+#: Receivers that failed the last footprint-completion test and are tested first in the next.
+COMPLETION_WITNESSES = 256
 #: Receiver sampling modes (NoiseParameters.receiver_sampling).
 RECEIVER_SAMPLINGS = ("adaptive", "every_step")
 #: Default largest change of emission angle between two evaluations of a receiver [rad]
@@ -91,6 +97,8 @@ RECEIVER_SAMPLINGS = ("adaptive", "every_step")
 SAMPLING_ANGLE = float(np.radians(2.0))
 #: Default largest change of the source's A-weighted level at 1 m between two evaluations [dB].
 SAMPLING_LEVEL = 0.5
+#: Default budget of the directivity's interpolation error between evaluations [dB].
+SAMPLING_ERROR = 0.05
 #: Adaptive sampling keeps the source table while every input of the source methods stays
 #: within this relative change of the values it was built with.  The steepest law among the
 #: methods is jet mixing, about V_j^8 (Stone's velocity exponent, Stone 1974 NASA TM X-71618):
@@ -166,6 +174,11 @@ class NoiseParameters:
     sampling_level : float
         Largest change of the source's A-weighted level at 1 m between two evaluations of a
         receiver [dB], 0.01..3 (default 0.5).
+    sampling_error : float
+        Budget of the error of linear interpolation of the source's directivity between two
+        evaluations of a receiver [dB], 0.001..1 (default 0.05): sets each receiver's angle
+        step below ``sampling_angle`` where the directivity is sharp
+        (:func:`enoise.noise.sampling.angle_steps`).
     far_field_distance : float
         R [m], 1..1000 (default 30, see FAR_FIELD_DISTANCE): receivers closer than R to
         the source in a step are evaluated at R and flagged near-field.
@@ -206,6 +219,7 @@ class NoiseParameters:
     receiver_sampling: Literal["adaptive", "every_step"] = "adaptive"
     sampling_angle: float = SAMPLING_ANGLE
     sampling_level: float = SAMPLING_LEVEL
+    sampling_error: float = SAMPLING_ERROR
     far_field_distance: float = FAR_FIELD_DISTANCE
     phase_names: tuple[str, ...] = ("ground roll", "rotation", "first climb", "clean-up",
                                     "second climb", "level-off", "level")
@@ -286,6 +300,8 @@ class NoiseParameters:
             problems.append(f"sampling_angle = {self.sampling_angle} rad outside 0.001..0.2 rad")
         if not (np.isfinite(self.sampling_level) and 0.01 <= self.sampling_level <= 3.0):
             problems.append(f"sampling_level = {self.sampling_level} dB outside 0.01..3 dB")
+        if not (np.isfinite(self.sampling_error) and 1e-3 <= self.sampling_error <= 1.0):
+            problems.append(f"sampling_error = {self.sampling_error} dB outside 0.001..1 dB")
         if problems:
             raise ModelRangeError("; ".join(problems))
 
@@ -538,14 +554,14 @@ class NoiseModel:
         self._previous_phase: int | None = None
         self._last_inputs = None
         self.grid_evaluations = 0
-        self._source_cache = None
+        self._source_cache: dict = {}
+        self._source_table_kept = None
         self._term_cache = None
         self._warning_cache = None
         self.source_reuses = 0
         # per source: grid and observer accumulators, observer histories (created at the
         # first step with the names of that step's sources)
         self.source_names: tuple[str, ...] | None = None
-        self._source_grid: list[metrics.EnergyMetrics] = []
         self._source_grid_rows = np.zeros((3, 0, params.grid.count))
         self._source_obs: list[metrics.EnergyMetrics] = []
         self._obs_source_LA: list[np.ndarray] = []
@@ -572,6 +588,7 @@ class NoiseModel:
         self._final_source_window: collections.deque = collections.deque()
         self._final_since: float | None = None
         self._next_completion_check = -np.inf
+        self._completion_witness: dict[int, np.ndarray] = {}
         self.footprint_complete = False
         self.completion_time: float | None = None
 
@@ -666,7 +683,7 @@ class NoiseModel:
                              jet_method=self.params.source_method,
                              fan_geometry=self.params.fan_geometry)
         self._step_terms(t, dt, source, names, terms, phase, final_segment,
-                         source_inputs(source, jet, engine, airframe))
+                         [method_inputs(n, source, jet, engine, airframe) for n in names])
         if "jet_mixing" in names and is_silent(jet.jet_velocity, source.Mach, source.T_amb):
             self.silent_source_steps += 1
 
@@ -694,11 +711,18 @@ class NoiseModel:
         self._step_terms(t, dt, source, ("spectrum",), [(0, None, spectrum)], phase,
                          final_segment, None)
 
+    @property
+    def _source_grid(self) -> list[metrics.EnergyMetrics]:
+        """Per-source grid accumulators: views of ``_source_grid_rows`` (made here, so a copy
+        of the model, e.g. an FMU state, keeps them attached to its own storage)."""
+        return [metrics.EnergyMetrics.view(self._source_grid_rows[:, k, :])
+                for k in range(self._source_grid_rows.shape[1])]
+
     def _start_sources(self, names):
         if self.source_names is None:
             n_grid, n_obs = self.params.grid.count, self.params.observers.count
             self.source_names = tuple(names)
-            self._source_grid_rows, self._source_grid = metrics.energy_rows(len(names), n_grid)
+            self._source_grid_rows = metrics.energy_rows(len(names), n_grid)[0]
             self._source_obs = [metrics.EnergyMetrics(n_obs) for _ in names]
             self._obs_source_spectrum_at_max = np.full((len(names), n_obs, self.f.size),
                                                        LEVEL_FLOOR_DB)
@@ -708,31 +732,49 @@ class NoiseModel:
 
     def _source_table(self, terms, n_s, position, axis, inputs):
         """(source table, observer terms) of a step.  Every-step sampling: the methods at the
-        table's angles and the observers' exact angles.  Adaptive sampling: the table is kept
-        while every input of the source methods stays within SOURCE_REUSE_RTOL of the values
-        it was built with (``inputs``, :func:`source_inputs`; None: never kept), and the
-        observers take their spectra from the table, linear in mean-square pressure between
-        its angle nodes (:class:`_TableSpectrum`)."""
+        table's angles and the observers' exact angles.  Adaptive sampling: each source's
+        rows of the table are kept while every input of its method stays within
+        SOURCE_REUSE_RTOL of the values they were computed with (``inputs``: per source, from
+        :func:`enoise.noise.sources.method_inputs`; None: never kept), and the observers take
+        their spectra from the table, linear in mean-square pressure between its angle nodes
+        (:class:`_TableSpectrum`)."""
         p = self.params
         if not self._adaptive:
             terms = self._presample(terms, position, axis)
             return tabulate_source_terms(terms, n_s, self.f.size, p.n_theta), terms
-        cached = self._source_cache
-        if (inputs is not None and cached is not None and cached[0].shape == inputs.shape
-                and np.all(np.abs(inputs - cached[0]) <= SOURCE_REUSE_RTOL * np.abs(cached[0]))):
-            table_s = cached[1]
-            self.source_reuses += 1
+        rows, rebuilt = [], False
+        for k in range(n_s):
+            own = [(s_i, c, fn) for s_i, c, fn in terms if s_i == k]
+            key = inputs[k] if inputs is not None else None
+            cached = self._source_cache.get(k)
+            if (key is not None and cached is not None and cached[0].shape == key.shape
+                    and np.all(np.abs(key - cached[0]) <= SOURCE_REUSE_RTOL * np.abs(cached[0]))):
+                rows.append(cached[1])
+                continue
+            part = tabulate_source_terms([(0, c, fn) for _, c, fn in own], 1, self.f.size,
+                                         p.n_theta)
+            rows.append(part)
+            rebuilt = True
+            self._source_cache[k] = (key, part) if key is not None else None
+        if rebuilt or self._source_table_kept is None:
+            table_s = SourceTerms(theta0=rows[0].theta0, dtheta=rows[0].dtheta,
+                                  power=np.concatenate([r.power for r in rows]),
+                                  azimuth=tuple(c for r in rows for c in r.azimuth),
+                                  source=tuple(k for k, r in enumerate(rows) for _ in r.azimuth),
+                                  n_sources=n_s)
+            self._source_table_kept = table_s
         else:
-            table_s = tabulate_source_terms(terms, n_s, self.f.size, p.n_theta)
-            self._source_cache = (inputs, table_s) if inputs is not None else None
+            table_s = self._source_table_kept
+            self.source_reuses += 1
         obs_terms = [(s_i, c, _TableSpectrum(table_s, k))
                      for k, (s_i, c) in enumerate(zip(table_s.source, table_s.azimuth))]
         return table_s, obs_terms
 
     def _step_terms(self, t: float, dt: float, source: SourceState, names, terms, phase: int,
-                    final_segment: bool, inputs: np.ndarray | None) -> None:
+                    final_segment: bool, inputs) -> None:
         """One emission step of the sources ``names`` given as kernel terms; ``inputs`` the
-        source methods' inputs (:func:`source_inputs`) or None."""
+        inputs of each source's method (:func:`enoise.noise.sources.method_inputs`) or
+        None."""
         phase = int(phase)
         if not (np.isfinite(t) and np.isfinite(dt) and dt > 0.0):
             raise ModelRangeError(f"emission step t = {t} s, dt = {dt} s: need finite t, dt > 0")
@@ -850,7 +892,20 @@ class NoiseModel:
         lines = bool(self.params.receiver_lines)
         if self._adaptive:
             sweep = self._adaptive_step_data(t, dt, phase, source, terms_power)
-            force = keep_levels or sweep[2]
+            force = keep_levels or sweep[4]
+            previous = self._last_inputs
+            if previous is not None and sweep[1] * float(sweep[3].max()) + sweep[2] > JUMP_SWEEP:
+                # a jump in this step: the last sample before it, where the jump would take
+                # the sweep above 1 (compiled.adaptive_step, catch_up)
+                p_fused, p_t, p_dt, p_phase = previous
+                acc = self._phase_accumulators(p_phase)
+                catch = (*sweep[:4], False, p_phase)
+                self._run_adaptive("grid", p_fused, p_t, p_dt, acc[0], np.empty(0), catch,
+                                   False, catch_up=True, step_index=self._schedules["grid"].steps - 2)
+                if lines:
+                    self._run_adaptive("line", p_fused, p_t, p_dt, acc[2], np.empty(0), catch,
+                                       False, catch_up=True,
+                                       step_index=self._schedules["line"].steps - 2)
             stats = self._run_adaptive("grid", fused, t, dt, phase_grid, la_grid, sweep, force)
             if lines:
                 self._run_adaptive("line", fused, t, dt, phase_line, np.empty(0), sweep, force)
@@ -875,7 +930,8 @@ class NoiseModel:
         return la_max, (la_grid if keep_levels else None)
 
     def _adaptive_step_data(self, t, dt, phase, source, terms_power):
-        """(sweep_distance, sweep_common, phase changed, skipped-steps phase) of a step with
+        """(V dt, beta, level sweep, 1/angle-step table (StepSweep.step), phase changed,
+        skipped-steps phase) of a step with
         adaptive receiver sampling (enoise.noise.sampling), the steps recorded in the
         schedules."""
         from .sampling import ReceiverSchedule, StepSweep
@@ -883,7 +939,7 @@ class NoiseModel:
         p = self.params
         if not self._schedules:
             n_s = self._source_grid_rows.shape[1]
-            self._sweep = StepSweep(p.sampling_angle, p.sampling_level)
+            self._sweep = StepSweep(p.sampling_angle, p.sampling_level, p.sampling_error)
             self._schedules = {"grid": ReceiverSchedule(self._grid_x.size, n_s),
                                "line": ReceiverSchedule(self._line_points[0].size, n_s)}
         for sched in self._schedules.values():
@@ -891,14 +947,15 @@ class NoiseModel:
         axes = (body_x_axis(source.phi, source.theta, source.psi),
                 body_z_axis(source.phi, source.theta, source.psi))
         speed = float(np.linalg.norm(source.velocity))
-        sweep_distance, sweep_common = self._sweep.step(speed, float(dt), axes, terms_power,
-                                                        self.propagation.weighting)
+        sweep = self._sweep.step(speed, float(dt), axes, terms_power,
+                                 float(np.pi / (p.n_theta - 1)), self.propagation.weighting)
         previous = self._previous_phase
         changed = previous is not None and previous != phase
         self._previous_phase = phase
-        return sweep_distance, sweep_common, changed, previous if changed else phase
+        return (*sweep, changed, previous if changed else phase)
 
-    def _run_adaptive(self, which, fused, t, dt, phase_acc, la_out, sweep, force):
+    def _run_adaptive(self, which, fused, t, dt, phase_acc, la_out, sweep, force,
+                      catch_up=False, step_index=None):
         """:func:`enoise.noise.compiled.adaptive_step` on the grid (``which`` "grid") or the
         receiver lines ("line"); ``sweep`` from :meth:`_adaptive_step_data`."""
         from .compiled import adaptive_step
@@ -910,16 +967,18 @@ class NoiseModel:
         else:
             x, y, rows = self._line_points[0], self._line_points[1], self.line_metrics.rows
             sources, near = np.zeros((3, 0, x.size)), np.zeros(x.size, dtype=bool)
-        skipped = self._phase_accumulators(sweep[3])[0 if which == "grid" else 2]
+        skipped = self._phase_accumulators(sweep[5])[0 if which == "grid" else 2]
         if sched.last_g.shape != (1 + fused.n_sources, x.size):  # the kernel does not check
             raise ModelRangeError(f"adaptive sampling: state of shape {sched.last_g.shape} for "
                                   f"{fused.n_sources} sources and {x.size} receivers")
         stats = adaptive_step(x, y, *fused.args(), float(t), float(dt), 1.0 / self.sound_speed,
                               10.0 ** (LEVEL_FLOOR_DB / 10.0), rows, phase_acc.rows,
-                              skipped.rows, sources, near, la_out, sched.steps - 1,
+                              skipped.rows, sources, near, la_out,
+                              sched.steps - 1 if step_index is None else step_index,
                               sched.prefix_dt, sched.prefix_tdt, sched.step_time,
-                              sched.last_step, sched.last_g, sched.sweep, sweep[0], sweep[1],
-                              bool(force))
+                              sched.last_step, sched.last_g, sched.sweep, sched.inverse_step,
+                              sweep[3], sweep[0], sweep[1], sweep[2], bool(force),
+                              bool(catch_up))
         if which == "grid":
             self.grid_evaluations += int(stats[2])
         return stats
@@ -935,7 +994,7 @@ class NoiseModel:
         for which, acc in (("grid", accumulators[0]), ("line", accumulators[2])):
             if self._schedules[which].pending():
                 self._run_adaptive(which, fused, t, dt, acc, np.empty(0),
-                                   (0.0, 0.0, False, phase), True)
+                                   (0.0, 0.0, 0.0, self._sweep._inverse, False, phase), True)
 
     def _phase_accumulators(self, phase: int):
         """(grid, observer, line) GridMetrics of a phase, created at its first step."""
@@ -997,14 +1056,26 @@ class NoiseModel:
         checks = [(self._grid_x, self._grid_y, self.grid_metrics)]
         if p.receiver_lines:
             checks.append((self._line_points[0], self._line_points[1], self.line_metrics))
-        for gx, gy, gm in checks:
-            theta_lo = footprint_completion.future_angle_bound(
-                gx, gy, p.receiver_height, source.position, axis, source.velocity)
-            d = np.hypot(gx.astype(float) - source.x, gy.astype(float) - source.y)
-            la_ub, tail = bound.at(theta_lo, d)
-            if not footprint_completion.footprint_complete(
-                    la_ub, tail, gm.LA_max, gm.exposure, p.lowest_level, p.sel_tolerance):
-                return
+        # the receivers that failed the last test are tested first: while one of them still
+        # fails, the footprint is incomplete without testing the others
+        for which, (gx, gy, gm) in enumerate(checks):
+            witness = self._completion_witness.get(which)
+            for idx in ((witness, None) if witness is not None else (None,)):
+                x, y = (gx, gy) if idx is None else (gx[idx], gy[idx])
+                theta_lo = footprint_completion.future_angle_bound(
+                    x, y, p.receiver_height, source.position, axis, source.velocity)
+                d = np.hypot(x.astype(float) - source.x, y.astype(float) - source.y)
+                la_ub, tail = bound.at(theta_lo, d)
+                sel = (slice(None) if idx is None else idx)
+                margin = footprint_completion.incompleteness(
+                    la_ub, tail, gm.LA_max[sel], gm.exposure[sel], p.lowest_level,
+                    p.sel_tolerance)
+                failing = np.flatnonzero(margin >= 0.0)
+                if failing.size:
+                    if idx is None:
+                        keep = failing[np.argsort(margin[failing])[-COMPLETION_WITNESSES:]]
+                        self._completion_witness[which] = keep
+                    return
         self.footprint_complete = True
         self.completion_time = float(t)
 

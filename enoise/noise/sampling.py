@@ -3,10 +3,12 @@
 A receiver far from the aircraft sees its emission angle, distance and source level change
 slowly; evaluating it in every emission step repeats nearly the same number.  The bound
 (:mod:`enoise.noise.compiled`, section "adaptive receiver sampling"): between two evaluations
-of a receiver its emission angle changes by at most ``angle_step`` [rad], its direct distance
-by at most a factor ``exp(angle_step)``, the body axes turn by at most ``angle_step`` and the
+of a receiver its emission angle changes by at most its angle step [rad], its direct distance
+by at most a factor exp(angle step), the body axes turn by at most the angle step and the
 source's A-weighted level at 1 m by at most ``level_step`` [dB] at any emission angle, summed
-as a sweep that must stay <= 1.  The steps in between are filled by linear interpolation in
+as a sweep that must stay <= 1.  The angle step is the smaller of ``sampling_angle`` and the
+step over which the directivity around the receiver's emission angle, interpolated
+linearly, errs by at most ``sampling_error`` [dB] (:func:`angle_steps`).  The steps in between are filled by linear interpolation in
 emission time of the receiver's Doppler-weighted energies (total and per source), so a level
 that changes linearly in energy is integrated exactly, like the rectangle rule of every-step
 sampling; LA,max is the largest evaluated sample.
@@ -54,9 +56,44 @@ def source_level_at_1m(power: np.ndarray, weighting_db: np.ndarray) -> np.ndarra
     return 10.0 * np.log10(np.maximum(total, 1e-30))
 
 
+def angle_steps(level_db: np.ndarray, dtheta: float, largest: float, error_db: float,
+                smallest: float = np.radians(0.1)) -> np.ndarray:
+    """Largest emission-angle step [rad] at each node of a directivity L(theta) [dB] for which
+    linear interpolation between two samples errs by at most ``error_db``.
+
+    For a level with curvature L'' the error of linear interpolation over an interval h is
+    at most |L''| h^2 / 8 (the remainder of linear interpolation, e.g. Burden & Faires,
+    Numerical Analysis, theorem 3.3 with n = 1), so h = sqrt(8 error_db / |L''|), with
+    |L''| the largest second difference of L within ``largest`` of the node (the angle can
+    move that far before the next evaluation), clipped to [smallest, largest].
+
+    Parameters
+    ----------
+    level_db : ndarray (n_theta,)
+        Source level at the uniform angle nodes [dB].
+    dtheta : float
+        Node spacing [rad].
+    largest, smallest : float
+        Bounds of the step [rad].
+    error_db : float
+        Interpolation error budget [dB].
+    """
+    level = np.asarray(level_db, dtype=float)
+    curvature = np.zeros_like(level)
+    if level.size >= 3:
+        curvature[1:-1] = np.abs(level[2:] - 2.0 * level[1:-1] + level[:-2]) / dtheta**2
+        curvature[0], curvature[-1] = curvature[1], curvature[-2]
+    half = int(np.ceil(largest / dtheta))
+    padded = np.pad(curvature, half, mode="edge")
+    window = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1).max(axis=1)
+    with np.errstate(divide="ignore"):
+        step = np.sqrt(8.0 * error_db / window)
+    return np.clip(step, smallest, largest)
+
+
 class StepSweep:
-    """The sweep increments of successive steps (the body axes and the source level of the
-    previous step kept).
+    """The sweep data of successive steps (the body axes and the source level of the previous
+    step kept).
 
     Parameters
     ----------
@@ -64,28 +101,37 @@ class StepSweep:
         Largest emission-angle change between evaluations [rad].
     level_step : float
         Largest source-level change between evaluations [dB].
+    error_db : float
+        Budget of the directivity's interpolation error between evaluations [dB]
+        (:func:`angle_steps`).
     """
 
-    def __init__(self, angle_step: float, level_step: float):
+    def __init__(self, angle_step: float, level_step: float, error_db: float):
         self.angle_step = float(angle_step)
         self.level_step = float(level_step)
+        self.error_db = float(error_db)
         self._axes = None
         self._level = None
+        self._power = None
+        self._inverse = None
 
-    def step(self, speed: float, dt: float, axes, power: np.ndarray,
-             weighting_db: np.ndarray) -> tuple[float, float]:
-        """(sweep_distance [m], sweep_common [-]) of this step (compiled.adaptive_step):
-        ``V dt / angle_step`` and ``beta / angle_step + dL / level_step``, with ``beta`` the
-        turn of the body axes and ``dL`` the largest change of the source level at 1 m over
-        the emission angles since the previous step."""
-        level = source_level_at_1m(power, weighting_db)
+    def step(self, speed: float, dt: float, axes, power: np.ndarray, dtheta: float,
+             weighting_db: np.ndarray) -> tuple[float, float, float, np.ndarray]:
+        """(V dt [m], beta [rad], dL / level_step [-], 1/angle step at the emission-angle
+        nodes [1/rad]) of this step (compiled.adaptive_step): ``beta`` the turn of the body
+        axes and ``dL`` the largest change of the source level at 1 m over the emission
+        angles since the previous step."""
+        if self._power is not power:   # a new source table
+            level = source_level_at_1m(power, weighting_db)
+            self._inverse = 1.0 / angle_steps(level, dtheta, self.angle_step, self.error_db)
+        else:
+            level = self._level
         beta = axes_turn(self._axes, axes) if self._axes is not None else 0.0
         d_level = (float(np.max(np.abs(level - self._level)))
                    if self._level is not None and self._level.shape == level.shape else 0.0)
         self._axes = tuple(np.array(a, dtype=float) for a in axes)
-        self._level = level
-        return (speed * dt / self.angle_step,
-                beta / self.angle_step + d_level / self.level_step)
+        self._level, self._power = level, power
+        return speed * dt, beta, d_level / self.level_step, self._inverse
 
 
 class ReceiverSchedule:
@@ -101,8 +147,9 @@ class ReceiverSchedule:
 
     def __init__(self, n: int, n_sources: int):
         self.last_step = np.full(n, -1, dtype=np.int64)
-        self.last_g = np.zeros((1 + n_sources, n))
+        self.last_g = np.zeros((n, 1 + n_sources)).T   # receiver-major, as the accumulators
         self.sweep = np.zeros(n)
+        self.inverse_step = np.zeros(n)
         self._capacity = 1024
         self.step_time = np.zeros(self._capacity)
         self.prefix_dt = np.zeros(self._capacity)

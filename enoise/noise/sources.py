@@ -275,6 +275,33 @@ def source_terms(names, f, source, jet, engine: EngineNoiseState | None,
     return terms
 
 
+def method_inputs(name: str, source, jet, engine: EngineNoiseState | None,
+                  airframe: AirframeState | None) -> np.ndarray:
+    """Every state input of one source's method (SI): what its spectrum depends on besides
+    the bands, the emission angle and fixed data (flight Mach number and ambient state, and
+    the jet, fan, combustor, nozzle or airframe state the method reads)."""
+    flight = [source.Mach, source.T_amb, source.p_amb]
+    jet_state = [jet.jet_velocity, jet.jet_T_total, jet.jet_T_static, jet.jet_density,
+                 jet.jet_area]
+    if name == "jet_mixing":
+        values = flight + jet_state
+    elif name == "jet_shock":
+        values = flight + jet_state + [engine.jet_fully_expanded_Mach, engine.nozzle_design_Mach]
+    elif name == "fan":
+        values = flight + [engine.fan_mass_flow, engine.fan_stage_temperature_rise,
+                           engine.fan_shaft_speed, engine.fan_tip_relative_Mach,
+                           engine.fan_tip_tangential_Mach, engine.fan_design_tip_relative_Mach]
+    elif name == "core":
+        values = flight + [engine.combustor_mass_flow, engine.combustor_T_in,
+                           engine.combustor_T_out, engine.combustor_pressure,
+                           engine.turbine_design_temperature_drop]
+    elif name == "airframe":
+        values = flight + [airframe.flap, airframe.gear]
+    else:
+        parse_sources((name,))  # raises naming the allowed names
+    return np.array(values, dtype=float)
+
+
 def source_warnings(names, f, theta, source, jet, engine, airframe, *, jet_method="stone",
                     fan_geometry: FanGeometry | None = None) -> list[str]:
     """Soft validity-limit messages of the selected sources for this state (each method's

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from enoise.noise.footprint_completion import LOWEST_LEVEL_OF_INTEREST, SEL_TOLERANCE
 from enoise.noise.kernel import LEVEL_FLOOR_DB
-from enoise.noise.model import (FAR_FIELD_DISTANCE, SAMPLING_ANGLE, SAMPLING_LEVEL,
+from enoise.noise.model import (FAR_FIELD_DISTANCE, SAMPLING_ANGLE, SAMPLING_ERROR, SAMPLING_LEVEL,
                                 NoiseParameters)
 from enoise.noise.sources import SOURCE_NAMES, FanGeometry
 
@@ -94,6 +94,9 @@ REAL_PARAMETERS = {
     "sampling_level": ("dB", SAMPLING_LEVEL,
                        "adaptive receiver sampling: largest change of the source level at 1 m "
                        "between two evaluations of a receiver, 0.01..3 dB (0.5)"),
+    "sampling_error": ("dB", SAMPLING_ERROR,
+                       "adaptive receiver sampling: error budget of the source directivity's "
+                       "interpolation between two evaluations, 0.001..1 dB (0.05)"),
     "lowest_level": ("dB", LOWEST_LEVEL_OF_INTEREST,
                      "lowest level of interest of the footprint-completion test (65 dB(A))"),
     "sel_tolerance": ("dB", SEL_TOLERANCE,

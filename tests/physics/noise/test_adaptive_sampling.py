@@ -114,6 +114,47 @@ def test_evaluation_intervals_respect_the_angle_bound():
     assert m.grid_evaluations < 0.35 * 400 * gx.size
 
 
+def test_angle_steps_of_a_parabolic_peak():
+    """angle_steps on L = -a theta^2 (a = 1000 dB/rad^2): h = sqrt(8 e / (2 a)) exactly
+    (the linear-interpolation remainder, Burden & Faires theorem 3.3), clipped at the largest
+    step where the level is flat; the error of linear interpolation over h is <= e."""
+    from enoise.noise.sampling import angle_steps
+
+    theta = np.linspace(0.0, np.pi, 361)
+    d = theta[1] - theta[0]
+    a, e = 1000.0, 0.05
+    steps = angle_steps(-a * (theta - 2.4) ** 2, d, np.radians(2.0), e)
+    np.testing.assert_allclose(steps[5:-5], np.sqrt(8.0 * e / (2.0 * a)), rtol=1e-9)
+    flat = angle_steps(np.zeros_like(theta), d, np.radians(2.0), e)
+    np.testing.assert_allclose(flat, np.radians(2.0))
+    h = float(steps[100])
+    mid = -a * (h / 2.0) ** 2   # the parabola's vertex between two samples at -h/2, +h/2
+    assert abs(0.0 - mid) <= e + 1e-12
+
+
+def test_jump_keeps_the_last_sample_before_it():
+    """A still source whose attitude jumps by 20 deg after 30 steps (as at the take-off's
+    re-trim) and whose level drops there by 10 dB, rising by 0.05 dB per step before: with
+    adaptive sampling every receiver's LA,max is the level just before the jump (the
+    every-step value, 1e-5 dB) and its exposure agrees with every-step sampling within the
+    trapezoid's error on an exponential ramp that changes by at most sampling_level = 0.5 dB
+    between samples: (0.1 ln 10 x 0.5)^2 / 12 = 1.1e-3 relative."""
+    runs = {}
+    for sampling in ("adaptive", "every_step"):
+        m = _model(sampling)
+        for k in range(1, 61):
+            jump = k > 30
+            src = SourceState(0.0, 0.0, 300.0, 0.0, 0.0, 0.0, 0.0,
+                              np.radians(-20.0 if jump else 0.0), 0.0, 0.0, 101325.0, 288.15)
+            level = 110.0 + 0.05 * k if not jump else 100.0
+            m.step_spectrum(0.1 * k, 0.1, src, _flat_spectrum(level))
+        runs[sampling] = m.result()
+    a, b = runs["adaptive"], runs["every_step"]
+    np.testing.assert_allclose(a["LA_max"], b["LA_max"], atol=1e-5)
+    bound = (0.1 * np.log(10.0) * 0.5) ** 2 / 12.0
+    np.testing.assert_allclose(10.0 ** (a["SEL"] / 10.0), 10.0 ** (b["SEL"] / 10.0), rtol=bound)
+
+
 def test_parameters_are_checked():
     """sampling_angle, sampling_level and receiver_sampling are refused outside their ranges,
     naming the parameter."""
@@ -122,6 +163,7 @@ def test_parameters_are_checked():
 
     for kw, name in (({"sampling_angle": 0.5}, "sampling_angle"),
                      ({"sampling_level": 0.0}, "sampling_level"),
+                     ({"sampling_error": 2.0}, "sampling_error"),
                      ({"receiver_sampling": "sometimes"}, "receiver_sampling")):
         with pytest.raises(ModelRangeError, match=name):
             NoiseParameters(grid=grid, **kw)
