@@ -134,7 +134,7 @@ def test_angle_steps_of_a_parabolic_peak():
 
 def test_jump_keeps_the_last_sample_before_it():
     """A still source whose attitude jumps by 20 deg after 30 steps (as at the take-off's
-    re-trim) and whose level drops there by 10 dB, rising by 0.05 dB per step before: with
+    re-trim) and whose level drops there by 10 dB, rising by 0.04 dB per step before (evaluated every 12 steps, not in step 30): with
     adaptive sampling every receiver's LA,max is the level just before the jump (the
     every-step value, 1e-5 dB) and its exposure agrees with every-step sampling within the
     trapezoid's error on an exponential ramp that changes by at most sampling_level = 0.5 dB
@@ -146,7 +146,7 @@ def test_jump_keeps_the_last_sample_before_it():
             jump = k > 30
             src = SourceState(0.0, 0.0, 300.0, 0.0, 0.0, 0.0, 0.0,
                               np.radians(-20.0 if jump else 0.0), 0.0, 0.0, 101325.0, 288.15)
-            level = 110.0 + 0.05 * k if not jump else 100.0
+            level = 110.0 + 0.04 * k if not jump else 100.0
             m.step_spectrum(0.1 * k, 0.1, src, _flat_spectrum(level))
         runs[sampling] = m.result()
     a, b = runs["adaptive"], runs["every_step"]
