@@ -274,36 +274,59 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 # A receiver is evaluated only when its geometry or the source may have changed by more than a
 # set amount since its last evaluation; the emission steps in between are filled by linear
 # interpolation in time of its Doppler-weighted energies (the trapezoid counterpart of the
-# rectangle rule of every-step sampling).  The bound, per receiver k and step i (emission
-# step dt_i, source speed V_i, direct distance r_k,i):
+# rectangle rule of every-step sampling).  The bound, for receiver k last evaluated at step a
+# at direct distance r_a, at step b:
 #
-#   - the source moves V_i dt_i, so the direction from the receiver to the source turns by at
-#     most V_i dt_i / r_k,i (rad) and ln r changes by at most the same amount (first order in
-#     V dt / r);
-#   - the body axes turn by beta_i (rad), which changes every emission angle by at most beta_i;
-#   - the source's A-weighted level at 1 m changes by at most dL_i (dB) at every emission angle.
+#   - the source has flown the path dS = S_b - S_a since (S_i = sum of V_j dt_j), so its
+#     distance to the receiver is at least r_a - dS at every step in between, and the
+#     direction from the receiver to the source has turned by at most
+#     int dS / (r_a - S) = ln(r_a / (r_a - dS)) (rad); ln r has changed by at most as much;
+#   - the body axes have turned by at most dB = B_b - B_a (rad, B_i the summed turns), which
+#     changes every emission angle by at most dB;
+#   - the source's A-weighted level at 1 m has changed by at most the summed largest changes
+#     dL = L_b - L_a (in units of level_step).
 #
-# The sweep  s_k = sum over steps since the last evaluation of
-#   (V_i dt_i / r_k,i + beta_i) / angle_step_k + dL_i / level_step
-# is kept per receiver; the receiver is evaluated at the step after which one more step like
-# the present one would take s_k above 1.  Between two evaluations, therefore, the emission
-# angle changes by at most angle_step_k, the distance by at most a factor exp(angle_step_k)
-# and the source level by at most level_step (to first order in the change of the rates over
-# one step).  A jump (the body axes or the source changing by much in one step, e.g. a
-# re-trim) would leave the last sample before it unevaluated: the receivers whose sweep the
-# jump takes above 1 are first evaluated at the previous step, with its inputs (catch-up).
-# angle_step_k is set at each evaluation from the source's directivity around the
-# receiver's emission angle (enoise.noise.sampling.angle_steps: the interpolation error of a
-# parabolic peak stays within a set budget).  A forced step evaluates every receiver
+# The sweep bound  s_k = (ln(r_a / (r_a - dS)) + dB) / angle_step_k + dL  needs no state
+# updated per step: S, B and L are running sums over the steps.  The receiver is evaluated at
+# the step after which one more step like the present one could take s_k above 1; between
+# two evaluations, therefore, its emission angle changes by at most angle_step_k, its distance
+# by at most a factor exp(angle_step_k) and the source level by at most level_step (up to the
+# change of the step's rates over one step).  Receivers are tested in tiles of TILE: a tile
+# whose bound with its smallest r_a, largest 1/angle_step and oldest a stays below 1 is
+# skipped as a whole.  A jump (the body axes or the source changing by much in one step,
+# e.g. a re-trim) would leave the last sample before it unevaluated: the receivers whose bound
+# the jump takes above 1 are first evaluated at the previous step, with its inputs
+# (catch-up).  angle_step_k is set at each evaluation from the source's directivity around
+# the receiver's emission angle (enoise.noise.sampling.angle_steps: the interpolation error of
+# a parabolic peak stays within a set budget).  A forced step evaluates every receiver
 # (flight-phase changes, kept footprints, the end of the run).
 # ---------------------------------------------------------------------------------------------
+
+#: Receivers per tile of the adaptive kernel's bound test (consecutive receivers; a chunk of
+#: CHUNK receivers holds CHUNK // TILE tiles).
+TILE = 32
+
+
+@njit(cache=True, fastmath=False)
+def _sweep_bound(r_a, inverse, a, path_b, turn_b, level_b, path, turn, level, v_dt, beta,
+                 level_sweep, r_min, predict):
+    """The sweep bound s of the section comment for a receiver (or tile) last evaluated at
+    step a at distance r_a, plus one more step like the present one when ``predict``."""
+    remaining = r_a - (path_b - path[a])
+    if remaining <= r_min:
+        return 2.0
+    s = (math.log(r_a / remaining) + (turn_b - turn[a])) * inverse + (level_b - level[a])
+    if predict:
+        s += (v_dt / remaining + beta) * inverse + level_sweep
+    return s
 
 
 @njit(cache=True, parallel=True, fastmath=False)
 def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent,
                   n_sources, t, dt, inv_c, floor, total_acc, phase_acc, skipped_phase_acc,
-                  source_acc, near, la_out, step_index, prefix_dt, prefix_tdt, step_time,
-                  last_step, last_g, sweep, inverse_step, inverse_step_table, v_dt, beta,
+                  source_acc, near, la_out, step_index, clock_index, prefix_dt, prefix_tdt,
+                  step_time, path, turn, level, last_step, last_g, r_eval, inverse_step,
+                  inverse_step_table, tile_r, tile_inverse, tile_step, v_dt, beta,
                   level_sweep, force, catch_up):
     """One emission step with adaptive receiver sampling (section comment above).
 
@@ -314,35 +337,39 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
         Accumulator of the flight phase of the skipped steps (the phase of the previous step:
         a phase change forces every receiver, so skipped steps never span two phases).
     step_index : int
-        Index b of this step (0 for the first).
-    prefix_dt, prefix_tdt : float64 (>= b + 1,)
+        Index of the step evaluated (0 for the first).
+    clock_index : int
+        Index of the step whose running sums ``path``, ``turn``, ``level`` the bound uses:
+        ``step_index``, or ``step_index + 1`` in a catch-up.
+    prefix_dt, prefix_tdt : float64 (>= step_index + 1,)
         Running sums over steps 0..i of dt_i and t_i dt_i [s, s^2].
-    step_time : float64 (>= b + 1,)
+    step_time : float64
         Emission time of every step so far [s].
+    path, turn, level : float64 (>= clock_index + 1,)
+        Running sums of V_i dt_i [m], of the body-axes turns [rad] and of the source-level
+        changes / level_step [-].
     last_step : int64 (n,)
         Step of each receiver's last evaluation (-1: none yet); updated.
     last_g : float64 (1 + n_sources, n)
         Doppler-weighted energies of the last evaluation (total, then each source); updated.
-    sweep : float64 (n,)
-        The sweep s_k since the last evaluation; updated.
+    r_eval : float64 (n,)
+        Direct distance at the last evaluation [m]; updated.
     inverse_step : float64 (n,)
         1 / angle_step of each receiver [1/rad], set at its evaluation from
         ``inverse_step_table`` at its emission angle; updated.
     inverse_step_table : float64 (n_theta,)
         1 / angle_step [1/rad] at the table's emission-angle nodes.
-    v_dt : float
-        V_b dt_b [m]: the geometric sweep of this step is v_dt / r_k (rad).
-    beta : float
-        Turn of the body axes in this step [rad].
-    level_sweep : float
-        dL_b / level_step [-] of this step.
+    tile_r, tile_inverse, tile_step : float64, float64, int64 (ceil(n / TILE),)
+        Per tile the smallest r_eval, the largest inverse_step and the oldest last_step
+        (-1: not evaluated); updated.
+    v_dt, beta, level_sweep : float
+        This step's V dt [m], turn of the body axes [rad] and source-level change /
+        level_step [-] (the prediction of the next step).
     force : bool
         Evaluate every receiver not yet evaluated in this step.
     catch_up : bool
-        This is the previous step b - 1 again, before step b, whose increments (``v_dt``,
-        ``beta``, ``level_sweep``) are given: evaluate the receivers whose sweep that step
-        would take above 1 at once (a jump of the body axes or the source: the last sample
-        before it is kept), the others untouched.
+        This is the previous step again, before the step ``clock_index``: evaluate the
+        receivers whose bound that step took above 1 (no prediction), the others untouched.
 
     Returns
     -------
@@ -352,6 +379,8 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     """
     n = rx.shape[0]
     n_chunks = (n + CHUNK - 1) // CHUNK
+    n_tiles = (n + TILE - 1) // TILE
+    tiles_per_chunk = CHUNK // TILE
     stats = np.empty((max(n_chunks, 1), 3))
     floor_db = 10.0 * math.log10(floor)
     stats[:, 0] = floor_db
@@ -359,80 +388,97 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     stats[:, 2] = 0.0
     keep_sources = source_acc.shape[1] > 0
     store = la_out.shape[0] == n
-    sx, sy, dh = geo[0], geo[1], geo[2]
     r_min = geo[17]
+    path_b = path[clock_index]
+    turn_b = turn[clock_index]
+    level_b = level[clock_index]
+    predict = not catch_up
     for c in prange(n_chunks):
         es = np.empty(n_sources, dtype=np.float64)
         la_hi = floor_db
         dop_lo = 1.0
         count = 0.0
-        for k in range(c * CHUNK, min((c + 1) * CHUNK, n)):
-            a = last_step[k]
-            if a == step_index:
-                continue
-            if not force and a >= 0:
-                dx = np.float64(rx[k]) - sx
-                dy = np.float64(ry[k]) - sy
-                r = max(math.sqrt(dx * dx + dy * dy + dh * dh), r_min)
-                inc = (v_dt / r + beta) * inverse_step[k] + level_sweep
-                s = sweep[k] + inc
-                if catch_up:
-                    if s <= 1.0:
-                        continue
-                elif s + inc <= 1.0:
-                    sweep[k] = s
+        for tile in range(c * tiles_per_chunk, min((c + 1) * tiles_per_chunk, n_tiles)):
+            if not force and tile_step[tile] >= 0:
+                if _sweep_bound(tile_r[tile], tile_inverse[tile], tile_step[tile], path_b,
+                                turn_b, level_b, path, turn, level, v_dt, beta, level_sweep,
+                                r_min, predict) <= 1.0:
                     continue
-            total, r1, doppler, is_near, ft = _receiver(k, rx, ry, geo, table, n_theta,
-                                                        n_nodes, term_source, term_node, silent,
-                                                        es)
-            inverse_step[k] = inverse_step_table[min(int(ft + 0.5), n_theta - 1)]
-            if total < floor:
-                total = floor
-            la = 10.0 * math.log10(total)
-            t_rec = t + r1 * inv_c
-            g = total * doppler
-            w_a = 0.0
-            w_b = dt
-            if a >= 0 and a < step_index - 1:
-                skipped = prefix_dt[step_index - 1] - prefix_dt[a]
-                t_a = step_time[a]
-                moment = prefix_tdt[step_index - 1] - prefix_tdt[a] - t_a * skipped
-                w_skip_b = moment / (t - t_a)
-                w_a = skipped - w_skip_b
-                skipped_phase_acc[2, k] += w_a * last_g[0, k] + w_skip_b * g
-                w_b = dt + w_skip_b
-                total_acc[2, k] += w_a * last_g[0, k] + w_b * g
-                phase_acc[2, k] += g * dt
-            else:
-                total_acc[2, k] += g * dt
-                phase_acc[2, k] += g * dt
-            if la > total_acc[0, k]:
-                total_acc[0, k] = la
-                total_acc[1, k] = t_rec
-            if la > phase_acc[0, k]:
-                phase_acc[0, k] = la
-                phase_acc[1, k] = t_rec
-            last_g[0, k] = g
-            for s_i in range(n_sources):
-                e = es[s_i]
-                g_s = e * doppler
-                if keep_sources:
-                    if e > source_acc[0, s_i, k]:
-                        source_acc[0, s_i, k] = e
-                        source_acc[1, s_i, k] = t_rec
-                    source_acc[2, s_i, k] += w_a * last_g[1 + s_i, k] + w_b * g_s
-                last_g[1 + s_i, k] = g_s
-            last_step[k] = step_index
-            sweep[k] = 0.0
-            if is_near:
-                near[k] = True
-            if store:
-                la_out[k] = la
-            if la > la_hi:
-                la_hi = la
-            if doppler < dop_lo:
-                dop_lo = doppler
-            count += 1.0
+            lo = tile * TILE
+            hi = min(lo + TILE, n)
+            evaluated = False
+            for k in range(lo, hi):
+                a = last_step[k]
+                if a == step_index:
+                    continue
+                if not force and a >= 0:
+                    if _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b, level_b,
+                                    path, turn, level, v_dt, beta, level_sweep, r_min,
+                                    predict) <= 1.0:
+                        continue
+                total, r1, doppler, is_near, ft = _receiver(k, rx, ry, geo, table, n_theta,
+                                                            n_nodes, term_source, term_node,
+                                                            silent, es)
+                inverse_step[k] = inverse_step_table[min(int(ft + 0.5), n_theta - 1)]
+                if total < floor:
+                    total = floor
+                la = 10.0 * math.log10(total)
+                t_rec = t + r1 * inv_c
+                g = total * doppler
+                w_a = 0.0
+                w_b = dt
+                if a >= 0 and a < step_index - 1:
+                    skipped = prefix_dt[step_index - 1] - prefix_dt[a]
+                    t_a = step_time[a]
+                    moment = prefix_tdt[step_index - 1] - prefix_tdt[a] - t_a * skipped
+                    w_skip_b = moment / (t - t_a)
+                    w_a = skipped - w_skip_b
+                    skipped_phase_acc[2, k] += w_a * last_g[0, k] + w_skip_b * g
+                    w_b = dt + w_skip_b
+                    total_acc[2, k] += w_a * last_g[0, k] + w_b * g
+                    phase_acc[2, k] += g * dt
+                else:
+                    total_acc[2, k] += g * dt
+                    phase_acc[2, k] += g * dt
+                if la > total_acc[0, k]:
+                    total_acc[0, k] = la
+                    total_acc[1, k] = t_rec
+                if la > phase_acc[0, k]:
+                    phase_acc[0, k] = la
+                    phase_acc[1, k] = t_rec
+                last_g[0, k] = g
+                for s_i in range(n_sources):
+                    e = es[s_i]
+                    g_s = e * doppler
+                    if keep_sources:
+                        if e > source_acc[0, s_i, k]:
+                            source_acc[0, s_i, k] = e
+                            source_acc[1, s_i, k] = t_rec
+                        source_acc[2, s_i, k] += w_a * last_g[1 + s_i, k] + w_b * g_s
+                    last_g[1 + s_i, k] = g_s
+                last_step[k] = step_index
+                r_eval[k] = r1
+                evaluated = True
+                if is_near:
+                    near[k] = True
+                if store:
+                    la_out[k] = la
+                if la > la_hi:
+                    la_hi = la
+                if doppler < dop_lo:
+                    dop_lo = doppler
+                count += 1.0
+            if evaluated or tile_step[tile] < 0:
+                r_lo = r_eval[lo]
+                inv_hi = inverse_step[lo]
+                a_lo = last_step[lo]
+                for k in range(lo + 1, hi):
+                    r_lo = min(r_lo, r_eval[k])
+                    inv_hi = max(inv_hi, inverse_step[k])
+                    a_lo = min(a_lo, last_step[k])
+                tile_r[tile] = r_lo
+                tile_inverse[tile] = inv_hi
+                tile_step[tile] = a_lo
         stats[c, 0] = la_hi
         stats[c, 1] = dop_lo
         stats[c, 2] = count

@@ -293,47 +293,49 @@ def ground_effect_factor(
     path_difference = np.maximum(r2 - r1, 0.0)
     sqrt_r2 = np.sqrt(r2)
     two_pi_over_c = 2.0 * np.pi / c
-    total = None
-    for ratio in ratio_sub:
-        f_j = f_band * ratio
-        beta = _admittance(Z(f_j)) if beta_band is None else beta_band
-        k = two_pi_over_c * f_j
-        # Q = R_p + (1 - R_p) F(w) = F + R_p (1 - F), R_p = (cos - beta)/(cos + beta)
-        denominator = cos_theta + beta
-        w = denominator * (_HALF_ONE_PLUS_I * np.sqrt(k))
-        w *= sqrt_r2
-        boundary = special.wofz(w)
-        boundary *= w
-        boundary *= 1j * SQRT_PI
-        boundary += 1.0  # F(w)
-        if np.any(beta == 0.0):
-            rp = np.where(beta == 0.0, 1.0 + 0.0j, (cos_theta - beta) / np.where(denominator == 0.0, 1.0, denominator))
-        else:
-            rp = cos_theta - beta
-            rp /= denominator
-        a = 1.0 - boundary
-        a *= rp
-        a += boundary  # Q
-        a *= amplitude  # A = Q r1/r2
-        phase = k * path_difference
-        cross = np.exp(1j * phase)
-        cross *= a
-        if phase_average:
-            # coherence over the slice: sinc(half-width phase), sin(x)/x
-            x = phase
-            x *= half_relative_slice_width
-            coherence = np.sin(x)
-            np.divide(coherence, x, out=coherence, where=x > 1e-8)
-            coherence[x <= 1e-8] = 1.0
-            term = a.real**2
-            term += a.imag**2
-            term += 1.0
-            term += 2.0 * cross.real * coherence
-        else:
-            cross += 1.0
-            term = cross.real**2
-            term += cross.imag**2
-        total = term if total is None else total + term
+    # all sub-frequencies at once on a leading axis (summed over it at the end)
+    depth = max(np.ndim(f_band), np.ndim(r1), np.ndim(r2), np.ndim(cos_theta), np.ndim(c))
+    ratio = np.asarray(ratio_sub, dtype=float).reshape((-1,) + (1,) * depth)
+    f_j = f_band * ratio
+    beta = _admittance(Z(f_j)) if beta_band is None else beta_band
+    k = two_pi_over_c * f_j
+    # Q = R_p + (1 - R_p) F(w) = F + R_p (1 - F), R_p = (cos - beta)/(cos + beta)
+    denominator = cos_theta + beta
+    w = denominator * (_HALF_ONE_PLUS_I * np.sqrt(k))
+    w = w * sqrt_r2
+    boundary = special.wofz(w)
+    boundary *= w
+    boundary *= 1j * SQRT_PI
+    boundary += 1.0  # F(w)
+    if np.any(beta == 0.0):
+        rp = np.where(beta == 0.0, 1.0 + 0.0j,
+                      (cos_theta - beta) / np.where(denominator == 0.0, 1.0, denominator))
+    else:
+        rp = (cos_theta - beta) / denominator
+    a = 1.0 - boundary
+    a *= rp
+    a += boundary  # Q
+    a *= amplitude  # A = Q r1/r2
+    phase = k * path_difference
+    cross = np.exp(1j * phase)
+    cross *= a
+    if phase_average:
+        # coherence over the slice: sinc(half-width phase), sin(x)/x
+        x = phase * half_relative_slice_width
+        coherence = np.sin(x)
+        np.divide(coherence, x, out=coherence, where=x > 1e-8)
+        coherence[x <= 1e-8] = 1.0
+        term = a.real**2
+        term += a.imag**2
+        term += 1.0
+        term += 2.0 * cross.real * coherence
+    else:
+        cross += 1.0
+        term = cross.real**2
+        term += cross.imag**2
+    total = term[0].copy()
+    for j in range(1, term.shape[0]):   # in sub-frequency order, as a running sum
+        total += term[j]
     return total / n_sub
 
 

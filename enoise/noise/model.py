@@ -92,13 +92,13 @@ COMPLETION_WITNESSES = 256
 #: Receiver sampling modes (NoiseParameters.receiver_sampling).
 RECEIVER_SAMPLINGS = ("adaptive", "every_step")
 #: Default largest change of emission angle between two evaluations of a receiver [rad]
-#: (2 deg; the accuracy against every-step sampling at half the emission step is checked in
+#: (4 deg; the accuracy against every-step sampling at half the emission step is checked in
 #: tests/physics/noise/test_adaptive_sampling.py).
-SAMPLING_ANGLE = float(np.radians(2.0))
+SAMPLING_ANGLE = float(np.radians(4.0))
 #: Default largest change of the source's A-weighted level at 1 m between two evaluations [dB].
-SAMPLING_LEVEL = 0.5
+SAMPLING_LEVEL = 1.0
 #: Default budget of the directivity's interpolation error between evaluations [dB].
-SAMPLING_ERROR = 0.05
+SAMPLING_ERROR = 0.1
 #: Adaptive sampling keeps the source table while every input of the source methods stays
 #: within this relative change of the values it was built with.  The steepest law among the
 #: methods is jet mixing, about V_j^8 (Stone's velocity exponent, Stone 1974 NASA TM X-71618):
@@ -170,13 +170,13 @@ class NoiseParameters:
         ``kernel = "reference"``).
     sampling_angle : float
         Largest change of emission angle (and of ln distance, and turn of the body axes)
-        between two evaluations of a receiver [rad], 1e-3..0.2 (default 2 deg).
+        between two evaluations of a receiver [rad], 1e-3..0.2 (default 4 deg).
     sampling_level : float
         Largest change of the source's A-weighted level at 1 m between two evaluations of a
-        receiver [dB], 0.01..3 (default 0.5).
+        receiver [dB], 0.01..3 (default 1).
     sampling_error : float
         Budget of the error of linear interpolation of the source's directivity between two
-        evaluations of a receiver [dB], 0.001..1 (default 0.05): sets each receiver's angle
+        evaluations of a receiver [dB], 0.001..1 (default 0.1): sets each receiver's angle
         step below ``sampling_angle`` where the directivity is sharp
         (:func:`enoise.noise.sampling.angle_steps`).
     far_field_distance : float
@@ -942,13 +942,13 @@ class NoiseModel:
             self._sweep = StepSweep(p.sampling_angle, p.sampling_level, p.sampling_error)
             self._schedules = {"grid": ReceiverSchedule(self._grid_x.size, n_s),
                                "line": ReceiverSchedule(self._line_points[0].size, n_s)}
-        for sched in self._schedules.values():
-            sched.add_step(float(t), float(dt))
         axes = (body_x_axis(source.phi, source.theta, source.psi),
                 body_z_axis(source.phi, source.theta, source.psi))
         speed = float(np.linalg.norm(source.velocity))
         sweep = self._sweep.step(speed, float(dt), axes, terms_power,
                                  float(np.pi / (p.n_theta - 1)), self.propagation.weighting)
+        for sched in self._schedules.values():
+            sched.add_step(float(t), float(dt), *sweep[:3])
         previous = self._previous_phase
         changed = previous is not None and previous != phase
         self._previous_phase = phase
@@ -975,10 +975,11 @@ class NoiseModel:
                               10.0 ** (LEVEL_FLOOR_DB / 10.0), rows, phase_acc.rows,
                               skipped.rows, sources, near, la_out,
                               sched.steps - 1 if step_index is None else step_index,
-                              sched.prefix_dt, sched.prefix_tdt, sched.step_time,
-                              sched.last_step, sched.last_g, sched.sweep, sched.inverse_step,
-                              sweep[3], sweep[0], sweep[1], sweep[2], bool(force),
-                              bool(catch_up))
+                              sched.steps - 1, sched.prefix_dt, sched.prefix_tdt,
+                              sched.step_time, sched.path, sched.turn, sched.level,
+                              sched.last_step, sched.last_g, sched.r_eval, sched.inverse_step,
+                              sweep[3], sched.tile_r, sched.tile_inverse, sched.tile_step,
+                              sweep[0], sweep[1], sweep[2], bool(force), bool(catch_up))
         if which == "grid":
             self.grid_evaluations += int(stats[2])
         return stats

@@ -135,7 +135,8 @@ class StepSweep:
 
 
 class ReceiverSchedule:
-    """Per-receiver sampling state of a set of receivers (mutable).
+    """Per-receiver sampling state of a set of receivers and the running sums over the steps
+    (mutable; :func:`enoise.noise.compiled.adaptive_step`).
 
     Parameters
     ----------
@@ -145,30 +146,39 @@ class ReceiverSchedule:
         Sources whose energies are interpolated beside the total.
     """
 
+    _RUNNING = ("step_time", "prefix_dt", "prefix_tdt", "path", "turn", "level")
+
     def __init__(self, n: int, n_sources: int):
+        from .compiled import TILE
+
         self.last_step = np.full(n, -1, dtype=np.int64)
         self.last_g = np.zeros((n, 1 + n_sources)).T   # receiver-major, as the accumulators
-        self.sweep = np.zeros(n)
+        self.r_eval = np.zeros(n)
         self.inverse_step = np.zeros(n)
+        n_tiles = (n + TILE - 1) // TILE
+        self.tile_r = np.zeros(n_tiles)
+        self.tile_inverse = np.zeros(n_tiles)
+        self.tile_step = np.full(n_tiles, -1, dtype=np.int64)
         self._capacity = 1024
-        self.step_time = np.zeros(self._capacity)
-        self.prefix_dt = np.zeros(self._capacity)
-        self.prefix_tdt = np.zeros(self._capacity)
+        for name in self._RUNNING:
+            setattr(self, name, np.zeros(self._capacity))
         self.steps = 0
 
-    def add_step(self, t: float, dt: float) -> int:
-        """Record emission step (t, dt) [s]; returns its index."""
+    def add_step(self, t: float, dt: float, v_dt: float, beta: float, level_sweep: float) -> int:
+        """Record emission step (t, dt) [s] with its path V dt [m], body-axes turn [rad] and
+        source-level change / level_step [-]; returns its index."""
         b = self.steps
         if b == self._capacity:
             self._capacity *= 2
-            for name in ("step_time", "prefix_dt", "prefix_tdt"):
+            for name in self._RUNNING:
                 old = getattr(self, name)
                 new = np.zeros(self._capacity)
                 new[:b] = old[:b]
                 setattr(self, name, new)
-        self.step_time[b] = t
-        self.prefix_dt[b] = (self.prefix_dt[b - 1] if b else 0.0) + dt
-        self.prefix_tdt[b] = (self.prefix_tdt[b - 1] if b else 0.0) + t * dt
+        for name, value in (("step_time", None), ("prefix_dt", dt), ("prefix_tdt", t * dt),
+                            ("path", v_dt), ("turn", beta), ("level", level_sweep)):
+            a = getattr(self, name)
+            a[b] = t if value is None else (a[b - 1] if b else 0.0) + value
         self.steps = b + 1
         return b
 

@@ -90,13 +90,13 @@ REAL_PARAMETERS = {
                            "receivers are evaluated at it and flagged near_field"),
     "sampling_angle": ("rad", SAMPLING_ANGLE,
                        "adaptive receiver sampling: largest emission-angle change between two "
-                       "evaluations of a receiver, 0.001..0.2 rad (2 deg)"),
+                       "evaluations of a receiver, 0.001..0.2 rad (4 deg)"),
     "sampling_level": ("dB", SAMPLING_LEVEL,
                        "adaptive receiver sampling: largest change of the source level at 1 m "
-                       "between two evaluations of a receiver, 0.01..3 dB (0.5)"),
+                       "between two evaluations of a receiver, 0.01..3 dB (1)"),
     "sampling_error": ("dB", SAMPLING_ERROR,
                        "adaptive receiver sampling: error budget of the source directivity's "
-                       "interpolation between two evaluations, 0.001..1 dB (0.05)"),
+                       "interpolation between two evaluations, 0.001..1 dB (0.1)"),
     "lowest_level": ("dB", LOWEST_LEVEL_OF_INTEREST,
                      "lowest level of interest of the footprint-completion test (65 dB(A))"),
     "sel_tolerance": ("dB", SEL_TOLERANCE,

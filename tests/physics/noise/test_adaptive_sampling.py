@@ -141,7 +141,7 @@ def test_jump_keeps_the_last_sample_before_it():
     between samples: (0.1 ln 10 x 0.5)^2 / 12 = 1.1e-3 relative."""
     runs = {}
     for sampling in ("adaptive", "every_step"):
-        m = _model(sampling)
+        m = _model(sampling, sampling_level=0.5)
         for k in range(1, 61):
             jump = k > 30
             src = SourceState(0.0, 0.0, 300.0, 0.0, 0.0, 0.0, 0.0,
