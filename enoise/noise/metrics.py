@@ -60,7 +60,25 @@ def level_from_energy(energy) -> np.ndarray:
     return 10.0 * np.log10(np.maximum(e, _FLOOR_ENERGY))
 
 
-class GridMetrics:
+class _RowViews:
+    """The rows 1 and 2 of an accumulator's ``rows`` (3, n) by name (views made on access, so
+    a copy of the object, e.g. an FMU state, keeps them attached to its own storage)."""
+
+    rows: np.ndarray
+
+    @property
+    def t_LA_max(self) -> np.ndarray:
+        """Reception time of the maximum [s] (a view of ``rows``)."""
+        return self.rows[1]
+
+    @property
+    def exposure(self) -> np.ndarray:
+        """Sound exposure [s] (int 10^(LA/10) dt_r, or int p^2/p_ref^2 dt_r; a view of
+        ``rows``)."""
+        return self.rows[2]
+
+
+class GridMetrics(_RowViews):
     """Running LA,max, time of LA,max and sound exposure per receiver (mutable accumulator).
 
     Parameters
@@ -86,16 +104,6 @@ class GridMetrics:
     def LA_max(self) -> np.ndarray:
         """Running LA,max [dB] (a view of ``rows``)."""
         return self.rows[0]
-
-    @property
-    def t_LA_max(self) -> np.ndarray:
-        """Reception time of LA,max [s] (a view of ``rows``)."""
-        return self.rows[1]
-
-    @property
-    def exposure(self) -> np.ndarray:
-        """Sound exposure int 10^(LA/10) dt_r [s] (a view of ``rows``)."""
-        return self.rows[2]
 
     def update(self, t_emission: float, dt_emission: float, LA, r1, doppler,
                sound_speed: float) -> None:
@@ -127,7 +135,7 @@ class GridMetrics:
         return level_from_energy(self.exposure / SEL_REFERENCE_DURATION)
 
 
-class EnergyMetrics:
+class EnergyMetrics(_RowViews):
     """Running LA,max, its time and sound exposure per receiver from A-weighted energies
     (mean-square pressure / p_ref^2), as :class:`GridMetrics` without a level per step: the
     per-source accumulator of a noise run (mutable).
@@ -161,16 +169,6 @@ class EnergyMetrics:
     def energy_max(self) -> np.ndarray:
         """Largest A-weighted energy [-] (a view of ``rows``)."""
         return self.rows[0]
-
-    @property
-    def t_LA_max(self) -> np.ndarray:
-        """Reception time of the largest energy [s] (a view of ``rows``)."""
-        return self.rows[1]
-
-    @property
-    def exposure(self) -> np.ndarray:
-        """int p^2/p_ref^2 dt_r [s] (a view of ``rows``)."""
-        return self.rows[2]
 
     def update(self, t_emission: float, dt_emission: float, energy, r1, doppler,
                sound_speed: float) -> None:

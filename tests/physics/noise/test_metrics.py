@@ -65,3 +65,19 @@ def test_level_at_reception_time():
     assert metrics.level_at_reception_time(tr, la, 0.5) == LEVEL_FLOOR_DB
     assert metrics.level_at_reception_time(tr, la, 1.5) == 60.0
     assert metrics.level_at_reception_time(tr, la, 5.0) == 60.0
+
+
+def test_copied_accumulators_keep_their_views():
+    """A pickled copy (an FMU state is one, enoise_fmi.guard) of GridMetrics and
+    EnergyMetrics: the named rows stay views of the copy's own ``rows``, so a kernel that
+    updates ``rows`` in place updates what LA_max, t_LA_max, exposure and SEL report."""
+    import pickle
+
+    for acc in (metrics.GridMetrics(3), metrics.EnergyMetrics(3)):
+        copy = pickle.loads(pickle.dumps(acc))
+        copy.rows[0, 1] = 90.0
+        copy.rows[1, 1] = 12.5
+        copy.rows[2, 1] = 4.0
+        first = copy.LA_max if isinstance(copy, metrics.GridMetrics) else copy.energy_max
+        assert first[1] == 90.0 and copy.t_LA_max[1] == 12.5 and copy.exposure[1] == 4.0
+        assert acc.rows[0, 1] != 90.0   # the original is untouched
