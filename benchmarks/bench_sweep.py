@@ -76,14 +76,15 @@ def timed(label: str, fn):
 
 
 def cluster_start_up() -> float:
-    """Wall time [s] to start and close an empty 2-worker LocalCluster with its client."""
+    """Wall time [s] to start a 2-worker LocalCluster, connect a client, wait until both
+    workers are up, and close it (no cases run)."""
     from dask.distributed import Client
 
     from orchestrator.distributed import local_cluster
 
     t0 = time.perf_counter()
-    with local_cluster(2) as cluster, Client(cluster):
-        pass
+    with local_cluster(2) as cluster, Client(cluster) as client:
+        client.wait_for_workers(2)
     return time.perf_counter() - t0
 
 

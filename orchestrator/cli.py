@@ -11,6 +11,7 @@ figures unless ``--no-plots``, and for a sweep the comparison of its cases in th
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import os
 import sys
@@ -639,10 +640,8 @@ def entry() -> None:
     except BrokenPipeError:
         # the reader of our output went away (`enoise info X.fmu | head`): not an error of ours
         code = EXIT_DONE
-    try:
+    with contextlib.suppress(BrokenPipeError):   # as for stdout above
         sys.stderr.flush()
-    except BrokenPipeError:
-        pass
     os._exit(int(code or 0))
 
 

@@ -147,6 +147,17 @@ def _receiver(k, rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, s
     return total, r1, doppler, near, ft
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _record(k, la, doppler, is_near, near, store, la_out, la_hi, dop_lo):
+    """Receiver k's near-field flag and kept level; returns the step's running (largest LA,
+    smallest Doppler factor) with this receiver's."""
+    if is_near:
+        near[k] = True
+    if store:
+        la_out[k] = la
+    return max(la_hi, la), min(dop_lo, doppler)
+
+
 @njit(cache=True, fastmath=False)
 def source_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent, n_sources,
                 t, dt, inv_c, floor, total_acc, phase_acc, source_acc, near, la_out):
@@ -222,14 +233,8 @@ def source_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, si
                         source_acc[0, s, k] = e
                         source_acc[1, s, k] = t_rec
                     source_acc[2, s, k] += e * w
-            if is_near:
-                near[k] = True
-            if store:
-                la_out[k] = la
-            if la > la_hi:
-                la_hi = la
-            if doppler < dop_lo:
-                dop_lo = doppler
+            la_hi, dop_lo = _record(k, la, doppler, is_near, near, store, la_out, la_hi,
+                                    dop_lo)
         stats[c, 0] = la_hi
         stats[c, 1] = dop_lo
     out = np.empty(2)
@@ -459,14 +464,8 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 last_step[k] = step_index
                 r_eval[k] = r1
                 evaluated = True
-                if is_near:
-                    near[k] = True
-                if store:
-                    la_out[k] = la
-                if la > la_hi:
-                    la_hi = la
-                if doppler < dop_lo:
-                    dop_lo = doppler
+                la_hi, dop_lo = _record(k, la, doppler, is_near, near, store, la_out, la_hi,
+                                        dop_lo)
                 count += 1.0
             if evaluated or tile_step[tile] < 0:
                 r_lo = r_eval[lo]

@@ -208,13 +208,16 @@ def _ours_and_fmpy(demo_fmus, tmp_path, parameters, fmpy_parameters=()):
     return ours, result
 
 
-def _assert_same(ours, result):
-    assert not isinstance(result, str), result
+def _differences(ours, result) -> list[str]:
+    """The outputs (plant.x, plant.v, actuator.force) in which fmpy's run differs from ours
+    beyond rtol 1e-9, atol 1e-12 (all three when fmpy failed: ``result`` is its message)."""
+    keys = ("plant.x", "plant.v", "actuator.force")
+    if isinstance(result, str):
+        return [f"{k} (fmpy failed: {result})" for k in keys]
     theirs = as_run(result, DEMO_STEP)
     n = min(len(theirs["time"]), len(ours.time) - 1)
-    for key in ("plant.x", "plant.v", "actuator.force"):
-        np.testing.assert_allclose(theirs[key][:n], ours.values[key][1:n + 1], rtol=1e-9, atol=1e-12,
-                                   err_msg=key)
+    return [k for k in keys if not np.allclose(theirs[k][:n], ours.values[k][1:n + 1],
+                                               rtol=1e-9, atol=1e-12)]
 
 
 @pytest.mark.xfail(strict=True, reason="fmpy 0.3.32 simulate_ssp applies no ssd:ParameterBinding: "
@@ -224,7 +227,7 @@ def test_fmpy_applies_the_parameter_bindings(demo_fmus, tmp_path):
     states zero as by default (so the first step's zero inputs are right): fmpy's run equals
     ours only if it applies the package's ParameterSets."""
     params = {"plant": {"mass": 1.5, "damping": 0.8}, "actuator": {"time_constant": 0.25}}
-    _assert_same(*_ours_and_fmpy(demo_fmus, tmp_path, params))
+    assert _differences(*_ours_and_fmpy(demo_fmus, tmp_path, params)) == []
 
 
 @pytest.mark.xfail(strict=True, reason="fmpy 0.3.32 simulate_ssp feeds 0.0 into every input at the "
@@ -235,7 +238,7 @@ def test_fmpy_feeds_the_initial_outputs_at_the_first_step(demo_fmus, tmp_path):
     the first step's inputs are the outputs after initialisation (plant.force = 0.5 N)."""
     params = {"plant": {"x0": 0.1}, "actuator": {"F0": 0.5}}
     fmpy_params = [("plant.x0", "Real", 0.1), ("actuator.F0", "Real", 0.5)]
-    _assert_same(*_ours_and_fmpy(demo_fmus, tmp_path, params, fmpy_params))
+    assert _differences(*_ours_and_fmpy(demo_fmus, tmp_path, params, fmpy_params)) == []
 
 
 @pytest.mark.xfail(strict=True, reason="fmpy 0.3.32 simulate_ssp cannot set a String parameter "
@@ -244,4 +247,4 @@ def test_fmpy_sets_string_parameters(demo_fmus, tmp_path):
     """The actuator's String parameter fault = "none" (its default, so the run is unchanged)
     given through fmpy's parameter_set: the run must go through."""
     ours, result = _ours_and_fmpy(demo_fmus, tmp_path, {}, [("actuator.fault", "String", "none")])
-    _assert_same(ours, result)
+    assert _differences(ours, result) == []
