@@ -310,6 +310,11 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 #: Receivers per tile of the adaptive kernel's bound test (consecutive receivers; a chunk of
 #: CHUNK receivers holds CHUNK // TILE tiles).
 TILE = 32
+#: A tile with a receiver due is evaluated at every receiver whose sweep bound exceeds this
+#: fraction of 1 as well (early, hence never less accurate): the receivers of a tile then keep
+#: evaluating together and the tile is tested as a whole, instead of being opened at every
+#: step for one of its receivers.
+TILE_SYNC = 0.5
 
 
 @njit(cache=True, fastmath=False)
@@ -400,6 +405,7 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     predict = not catch_up
     for c in prange(n_chunks):
         es = np.empty(n_sources, dtype=np.float64)
+        bound = np.empty(TILE)
         la_hi = floor_db
         dop_lo = 1.0
         count = 0.0
@@ -411,16 +417,25 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                     continue
             lo = tile * TILE
             hi = min(lo + TILE, n)
-            evaluated = False
+            due = False
             for k in range(lo, hi):
                 a = last_step[k]
                 if a == step_index:
+                    bound[k - lo] = -1.0
+                elif force or a < 0:
+                    bound[k - lo] = 2.0
+                else:
+                    bound[k - lo] = _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b,
+                                                 level_b, path, turn, level, v_dt, beta,
+                                                 level_sweep, r_min, predict)
+                due = due or bound[k - lo] > 1.0
+            if not due:
+                continue
+            evaluated = False
+            for k in range(lo, hi):
+                if bound[k - lo] <= TILE_SYNC:
                     continue
-                if not force and a >= 0:
-                    if _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b, level_b,
-                                    path, turn, level, v_dt, beta, level_sweep, r_min,
-                                    predict) <= 1.0:
-                        continue
+                a = last_step[k]
                 total, r1, doppler, is_near, ft = _receiver(k, rx, ry, geo, table, n_theta,
                                                             n_nodes, term_source, term_node,
                                                             silent, es)
@@ -489,4 +504,130 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
         out[0] = max(out[0], stats[c, 0])
         out[1] = min(out[1], stats[c, 1])
         out[2] += stats[c, 2]
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Ground effect
+#
+# The band-averaged ground-effect factor of enoise.noise.ground_reflection.ground_effect_factor
+# (spherical-wave reflection coefficient Q with the Faddeeva function w, slice-averaged
+# interference) for points x bands in one compiled pass, for the propagation tables and the
+# observers: the numpy function forms some twenty complex temporaries of shape
+# (n_sub, n, n_bands); here each (point, band) is summed over its sub-frequencies in
+# registers, in the same order.
+# ---------------------------------------------------------------------------------------------
+
+#: Terms N of the rational approximation of w(z) (Weideman 1994, below).
+FADDEEVA_TERMS = 32
+#: |z|^2 from which the asymptotic series of w(z) is used (|z| >= 20).
+FADDEEVA_ASYMPTOTIC_Z2 = 400.0
+
+
+def _weideman_coefficients(n: int):
+    """Coefficients a_1..a_N (highest power first) and L = sqrt(N / sqrt 2) of Weideman's
+    rational approximation of w(z) (J. A. C. Weideman, Computation of the complex error
+    function, SIAM J. Numer. Anal. 31(5), 1994, pp. 1497-1518, section 3: the a_n are the
+    discrete Fourier coefficients of f(t) = exp(-t^2) (L^2 + t^2) at t = L tan(theta/2),
+    theta = k pi / M, M = 2 N)."""
+    m = 2 * n
+    length = math.sqrt(n / math.sqrt(2.0))
+    theta = np.arange(-m + 1, m) * math.pi / m
+    t = length * np.tan(theta / 2.0)
+    f = np.concatenate(([0.0], np.exp(-t * t) * (length * length + t * t)))
+    a = np.real(np.fft.fft(np.fft.fftshift(f))) / (2 * m)
+    return np.ascontiguousarray(a[1:n + 1][::-1]), length
+
+
+_WEIDEMAN_A, _WEIDEMAN_L = _weideman_coefficients(FADDEEVA_TERMS)
+_INV_SQRT_PI = 1.0 / math.sqrt(math.pi)
+
+
+@njit(cache=True, fastmath=False)
+def faddeeva(z):
+    """The Faddeeva function w(z) = exp(-z^2) erfc(-i z) [-], complex z.
+
+    Upper half-plane: for |z| < 20 Weideman's rational approximation with N = 32 terms
+    (SIAM J. Numer. Anal. 31(5), 1994, eq. (3.10): w(z) = 2 p(Z) / (L - i z)^2 +
+    1 / (sqrt(pi) (L - i z)), Z = (L + i z) / (L - i z), p the polynomial of the a_n),
+    beyond it the asymptotic series w(z) ~ i / (sqrt(pi) z) sum_n (2n - 1)!! / (2 z^2)^n
+    (Abramowitz & Stegun 7.1.23) to n = 6 (truncation error < 1e-15 relative at |z| = 20);
+    lower half-plane by w(z) = 2 exp(-z^2) - w(-z) (A&S 7.1.11).  Against
+    scipy.special.wofz: relative error below 1e-12
+    (tests/physics/noise/test_ground_compiled.py)."""
+    upper = z.imag >= 0.0
+    zu = z if upper else -z
+    if zu.real * zu.real + zu.imag * zu.imag >= FADDEEVA_ASYMPTOTIC_Z2:
+        u = 1.0 / (zu * zu)
+        series = 1.0 + u * (0.5 + u * (0.75 + u * (1.875 + u * (6.5625 + u * (
+            29.53125 + u * 162.421875)))))
+        v = 1j * _INV_SQRT_PI * series / zu
+    else:
+        iz = 1j * zu
+        den = _WEIDEMAN_L - iz
+        big_z = (_WEIDEMAN_L + iz) / den
+        p = 0.0j
+        for c in _WEIDEMAN_A:
+            p = p * big_z + c
+        v = 2.0 * p / (den * den) + _INV_SQRT_PI / den
+    if upper:
+        return v
+    return 2.0 * np.exp(-z * z) - v
+
+
+@njit(cache=True, parallel=True, fastmath=False)
+def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_slice_width,
+                         phase_average):
+    """Ground-effect factor G [-] of points x bands, the sub-frequencies summed in order
+    (enoise.noise.ground_reflection.ground_effect_factor, same formulas).
+
+    Parameters
+    ----------
+    k_sub : float64 (n_sub, n_bands)
+        Wavenumber 2 pi f_j / c of every sub-frequency [1/m].
+    beta_sub : complex128 (n_sub, n_bands)
+        Normalised admittance 1/Z at every sub-frequency (0: hard ground).
+    r1, r2, cos_incidence : float64 (n,)
+        Direct and image path [m] (0 < r1 <= r2) and (h_s + h_r) / r2.
+    half_relative_slice_width : float
+        Half the relative width of a slice, (10^(1/(20 n_sub)) - 10^(-1/(20 n_sub))) / 2.
+    phase_average : bool
+        Integrate the interference phase over each slice (sinc coherence) or sample it.
+
+    Returns
+    -------
+    float64 (n, n_bands)
+    """
+    n_sub, n_bands = k_sub.shape
+    n = r1.shape[0]
+    out = np.empty((n, n_bands))
+    for i in prange(n):
+        amplitude = r1[i] / r2[i]
+        path_difference = max(r2[i] - r1[i], 0.0)
+        sqrt_r2 = math.sqrt(r2[i])
+        cos_theta = cos_incidence[i]
+        for b in range(n_bands):
+            total = 0.0
+            for j in range(n_sub):
+                k = k_sub[j, b]
+                beta = beta_sub[j, b]
+                denominator = cos_theta + beta
+                w = denominator * ((0.5 + 0.5j) * math.sqrt(k)) * sqrt_r2
+                boundary = 1.0 + 1j * math.sqrt(math.pi) * w * faddeeva(w)   # F(w)
+                if beta == 0.0:
+                    rp = 1.0 + 0.0j
+                else:
+                    rp = (cos_theta - beta) / denominator
+                a = (boundary + rp * (1.0 - boundary)) * amplitude           # Q r1 / r2
+                phase = k * path_difference
+                cross = a * complex(math.cos(phase), math.sin(phase))
+                if phase_average:
+                    x = phase * half_relative_slice_width
+                    coherence = math.sin(x) / x if x > 1e-8 else 1.0
+                    term = a.real * a.real + a.imag * a.imag + 1.0 + 2.0 * cross.real * coherence
+                else:
+                    cross += 1.0
+                    term = cross.real * cross.real + cross.imag * cross.imag
+                total += term
+            out[i, b] = total / n_sub
     return out

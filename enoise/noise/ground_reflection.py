@@ -339,6 +339,56 @@ def ground_effect_factor(
     return total / n_sub
 
 
+def ground_effect_factor_points(f_band, r1, r2, cos_theta_incidence, Z: ImpedanceLike, c,
+                                n_sub: int = N_SUB_DEFAULT, phase_average: bool = True):
+    """:func:`ground_effect_factor` of n points x n_bands bands in one compiled pass
+    (:func:`enoise.noise.compiled.ground_effect_points`: the same formulas, with
+    :func:`enoise.noise.compiled.faddeeva` for w), for the propagation tables and observers.
+
+    Parameters
+    ----------
+    f_band : array_like (n_bands,)
+        Exact mid-band frequencies [Hz].
+    r1, r2, cos_theta_incidence : array_like (n,)
+        Direct and image path [m] and cosine of the angle of incidence, per point.
+    Z, c, n_sub, phase_average :
+        As in :func:`ground_effect_factor` (an array Z has shape (n_bands,)).
+
+    Returns
+    -------
+    ndarray float64 (n, n_bands)
+        Equal to ``ground_effect_factor(f_band[None, :], r1[:, None], r2[:, None],
+        cos[:, None], Z, c, n_sub, phase_average)`` to 1e-12 relative
+        (tests/physics/noise/test_ground_compiled.py).
+    """
+    from .compiled import ground_effect_points
+
+    f_band = np.asarray(f_band, dtype=float)
+    r1 = np.ascontiguousarray(r1, dtype=float)
+    r2 = np.ascontiguousarray(r2, dtype=float)
+    if f_band.ndim != 1 or r1.ndim != 1 or r1.shape != r2.shape:
+        raise ModelRangeError("ground_effect_factor_points: f_band (n_bands,), r1 and r2 (n,)")
+    if not np.all(np.isfinite(f_band)) or np.any(f_band <= 0.0):
+        raise ModelRangeError("ground_effect_factor: frequencies must be finite and > 0 Hz")
+    if not (np.all(np.isfinite(r1)) and np.all(np.isfinite(r2))) or np.any(r1 <= 0.0):
+        raise ModelRangeError("ground_effect_factor: path lengths must be finite and r1 > 0")
+    if np.any(r2 < r1 * (1.0 - 1e-12)):
+        raise ModelRangeError("ground_effect_factor: the image path r2 must not be shorter than the direct path r1")
+    c = float(c)
+    if not np.isfinite(c) or c <= 0.0:
+        raise ModelRangeError("ground_effect_factor: speed of sound must be finite and > 0 m/s")
+    cos_theta = np.ascontiguousarray(np.broadcast_to(_check_cos(cos_theta_incidence), r1.shape))
+    n_sub = int(n_sub)
+    if n_sub < 1:
+        raise ModelRangeError(f"ground_effect_factor: n_sub must be >= 1, got {n_sub}")
+    f_sub = f_band[None, :] * bands.sub_band_frequencies(1.0, n_sub)[:, None]   # (n_sub, n_bands)
+    beta = _admittance(Z(f_sub)) if callable(Z) else _admittance(Z)
+    beta = np.ascontiguousarray(np.broadcast_to(beta, f_sub.shape), dtype=complex)
+    half_slice = 10.0 ** (1.0 / (20.0 * n_sub))
+    return ground_effect_points(2.0 * np.pi / c * f_sub, beta, r1, r2, cos_theta,
+                                0.5 * (half_slice - 1.0 / half_slice), bool(phase_average))
+
+
 def exact_reflected_field(f, source_height, receiver_height, horizontal_distance, Z, c, n_per_segment: int = 32):
     """Exact reflected field of a point source over a locally reacting plane [1/m].
 

@@ -141,19 +141,17 @@ def ground_factor(prop: Propagation, r1, r2, cos_incidence) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n, n_bands)
-        :func:`enoise.noise.ground_reflection.ground_effect_factor` evaluated exactly.
+        :func:`enoise.noise.ground_reflection.ground_effect_factor` evaluated exactly (its
+        compiled form :func:`~enoise.noise.ground_reflection.ground_effect_factor_points`).
     """
     r1 = np.asarray(r1, dtype=float)
     n_bands = np.shape(prop.f)[0]
     if not prop.ground:
         return np.ones((r1.shape[0], n_bands))
-    from .ground_reflection import ground_effect_factor
+    from .ground_reflection import ground_effect_factor_points
 
-    z = prop.impedance if callable(prop.impedance) else np.asarray(prop.impedance)[None, :]
-    return np.asarray(ground_effect_factor(
-        np.asarray(prop.f)[None, :], r1[:, None], np.asarray(r2, dtype=float)[:, None],
-        np.asarray(cos_incidence, dtype=float)[:, None], z,
-        prop.sound_speed, n_sub=prop.n_sub), dtype=float)
+    return ground_effect_factor_points(prop.f, r1, r2, cos_incidence, prop.impedance,
+                                       prop.sound_speed, n_sub=prop.n_sub)
 
 
 def check_far_field_distance(far_field_distance) -> float:
@@ -592,7 +590,11 @@ class SourceTerms:
     def total_table(self) -> SpectrumTable:
         """An upper bound over azimuth of the summed sources as a dB :class:`SpectrumTable`
         (what a bound on future levels needs): for a source with terms a, b, c at
-        cos(phi) = -1, 0, 1, max over phi <= b + |c - a|/2 + max((a + c)/2 - b, 0)."""
+        cos(phi) = -1, 0, 1, max over phi <= b + |c - a|/2 + max((a + c)/2 - b, 0).
+        Computed once per instance (the terms are immutable)."""
+        known = self.__dict__.get("_total_table")
+        if known is not None:
+            return known
         bound = np.zeros(self.power.shape[1:])
         for s in range(self.n_sources):
             rows = [t for t in range(len(self.source)) if self.source[t] == s]
@@ -605,7 +607,9 @@ class SourceTerms:
         level = _level_db(bound / P_REF**2).astype(np.float32)
         slope = np.zeros_like(level)
         slope[:-1] = level[1:] - level[:-1]
-        return SpectrumTable(theta0=self.theta0, dtheta=self.dtheta, level=level, slope=slope)
+        table = SpectrumTable(theta0=self.theta0, dtheta=self.dtheta, level=level, slope=slope)
+        object.__setattr__(self, "_total_table", table)   # frozen: the cache only
+        return table
 
 
 def _check_terms(terms, n_sources: int):

@@ -472,24 +472,117 @@ def sources_figures(res: ResultFolder, out_dir: Path) -> list[Path]:
     return written
 
 
-def draw_figures(res: ResultFolder, out_dir: Path | None = None, problems: list[str] | None = None) -> list[Path]:
-    """Every figure of a result folder that its data allow (module docstring).  With a
-    ``problems`` list, a figure that fails is reported there (name and error) and the others
-    are still drawn; without it the error propagates."""
-    out = Path(out_dir) if out_dir is not None else res.path
-    out.mkdir(parents=True, exist_ok=True)
-    drawers = [flight_path_figure, trajectory_figure, states_figure, observers_figure,
-               lambda r, o: contour_map(r, "LA_max", o), lambda r, o: contour_map(r, "SEL", o),
-               footprint_maps, lateral_profile, radial_profile, receiver_line_figures, sources_figures]
-    names = ["flight path", "trajectory", "states", "observers", "LA_max map", "SEL map", "footprints",
-             "lateral profile", "radial profile", "receiver lines", "noise sources"]
-    written: list[Path] = []
-    for name, draw in zip(names, drawers):
+#: The figures in drawing order: (name, function of (result, output folder) -> paths).
+FIGURES = (
+    ("flight path", lambda r, o: flight_path_figure(r, o)),
+    ("trajectory", lambda r, o: trajectory_figure(r, o)),
+    ("states", lambda r, o: states_figure(r, o)),
+    ("observers", lambda r, o: observers_figure(r, o)),
+    ("LA_max map", lambda r, o: contour_map(r, "LA_max", o)),
+    ("SEL map", lambda r, o: contour_map(r, "SEL", o)),
+    ("footprints", lambda r, o: footprint_maps(r, o)),
+    ("lateral profile", lambda r, o: lateral_profile(r, o)),
+    ("radial profile", lambda r, o: radial_profile(r, o)),
+    ("receiver lines", lambda r, o: receiver_line_figures(r, o)),
+    ("noise sources", lambda r, o: sources_figures(r, o)),
+)
+#: Figures drawn by a second process while this one draws the others (one figure per
+#: observer: the largest group; see :class:`FigureWorker`).
+WORKER_FIGURES = ("noise sources",)
+
+
+def _draw(res: ResultFolder, out: Path, names, problems: list[str] | None) -> dict[str, list[Path]]:
+    """The figures ``names`` (of FIGURES) drawn into ``out``: name -> paths written."""
+    written: dict[str, list[Path]] = {}
+    for name, draw in FIGURES:
+        if name not in names:
+            continue
         try:
-            written += draw(res, out)
+            written[name] = draw(res, out)
         except Exception as exc:  # noqa: BLE001 - reported to the caller, the rest is drawn
             if problems is None:
                 raise
             problems.append(f"figure {name}: {type(exc).__name__}: {exc}")
             _pyplot().close("all")
     return written
+
+
+def _draw_in_worker(result_dir: str, out: str, names) -> tuple[dict[str, list[Path]], list[str]]:
+    """FigureWorker's task in the second process: (name -> paths, problems)."""
+    from .result import load_result
+
+    problems: list[str] = []
+    return _draw(load_result(Path(result_dir)), Path(out), names, problems), problems
+
+
+class FigureWorker:
+    """WORKER_FIGURES of a result folder drawn in a second process (``spawn``, so nothing of
+    this process's threads is inherited), started as early as possible and collected by
+    :func:`draw_figures`: with two cores the report takes the time of the larger half.  Where
+    no process can be started, or it fails, the figures are drawn here instead (same files)."""
+
+    def __init__(self, result_dir: Path, out_dir: Path | None = None):
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        self.out = Path(out_dir) if out_dir is not None else Path(result_dir)
+        self.out.mkdir(parents=True, exist_ok=True)
+        self._pool = self._future = None
+        try:
+            self._pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
+            self._future = self._pool.submit(_draw_in_worker, str(result_dir), str(self.out),
+                                             WORKER_FIGURES)
+        except (OSError, RuntimeError):
+            self.close()
+
+    def collect(self, res: ResultFolder, problems: list[str] | None) -> dict[str, list[Path]]:
+        """The worker's figures (drawn here if the worker could not draw them)."""
+        from concurrent.futures.process import BrokenProcessPool
+
+        try:
+            if self._future is not None:
+                written, worker_problems = self._future.result()
+                if worker_problems and problems is None:
+                    raise RuntimeError(worker_problems[0])
+                if problems is not None:
+                    problems += worker_problems
+                return written
+        except (BrokenProcessPool, OSError, EOFError):
+            pass   # drawn here, below
+        finally:
+            self.close()
+        return _draw(res, self.out, WORKER_FIGURES, problems)
+
+    @staticmethod
+    def worthwhile(res: ResultFolder) -> bool:
+        """A second core and something for the worker to draw (a result with several noise
+        sources at observers)."""
+        import os
+
+        return (os.cpu_count() or 1) > 1 and res.n("obs_source_LA") is not None
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+        self._pool = self._future = None
+
+
+def draw_figures(res: ResultFolder, out_dir: Path | None = None, problems: list[str] | None = None,
+                 worker: FigureWorker | bool | None = None) -> list[Path]:
+    """Every figure of a result folder that its data allow (module docstring).  With a
+    ``problems`` list, a figure that fails is reported there (name and error) and the others
+    are still drawn; without it the error propagates.  ``worker``: a :class:`FigureWorker`
+    already started for this folder, True to start one here, None (default) to start one
+    when :meth:`FigureWorker.worthwhile`, False to draw everything in this process."""
+    out = Path(out_dir) if out_dir is not None else res.path
+    out.mkdir(parents=True, exist_ok=True)
+    if worker is None:
+        worker = FigureWorker.worthwhile(res)
+    if worker is True:
+        worker = FigureWorker(res.path, out)
+    names = [name for name, _ in FIGURES]
+    here = [n for n in names if not worker or n not in WORKER_FIGURES]
+    written = _draw(res, out, here, problems)
+    if worker:
+        written.update(worker.collect(res, problems))
+    return [path for name in names for path in written.get(name, [])]

@@ -32,6 +32,12 @@ def write_report(result_dir: Path | str, figures: bool = True) -> Report:
 
     res = load_result(result_dir)
     rep = Report(res.path)
+    worker = None
+    if figures:
+        from .figures import FigureWorker
+
+        if FigureWorker.worthwhile(res):   # its figures drawn while this one writes the rest
+            worker = FigureWorker(res.path)
     summary = None
     try:
         summary = build_summary(res)
@@ -61,7 +67,10 @@ def write_report(result_dir: Path | str, figures: bool = True) -> Report:
         try:
             from .figures import draw_figures
 
-            rep.files += draw_figures(res, problems=rep.problems)
+            rep.files += draw_figures(res, problems=rep.problems, worker=worker or False)
         except Exception as exc:  # noqa: BLE001
             rep.problems.append(f"figures: {type(exc).__name__}: {exc}")
+        finally:
+            if worker is not None:
+                worker.close()
     return rep

@@ -130,24 +130,44 @@ def test_completion_waits_for_the_final_segment():
     assert model.progress(20000.0, 0.0, 140.0, 0.0) == 1.0 or not model.footprint_complete
 
 
-def test_phases_lines_and_footprints_combine_into_the_totals():
-    """Per-phase LA,max combine by maximum and SEL by energy sum into the totals (1e-9 dB);
-    a receiver line on a grid row gives that row (float32 kernel, 1e-4 dB); the instantaneous
-    footprint at t = 20 s is the step LA of the first emission step at or after 20 s."""
+def _phased_run(sampling: str):
     p = NoiseParameters(grid=GRID, f_min=100.0, f_max=5000.0, n_sub=2, receiver_lines=(500.0,),
-                        footprint_times=(20.0,), phase_names=("approach", "overhead", "away"))
+                        footprint_times=(20.0,), phase_names=("approach", "overhead", "away"),
+                        receiver_sampling=sampling)
     model = NoiseModel(p)
     fly_level(model, 80.0, phase_of=lambda x: 1 if x < -1000.0 else (2 if x < 3000.0 else 3))
-    r = model.result()
+    return model.result()
+
+
+def test_a_receiver_line_gives_its_grid_row():
+    """Every receiver in every step: a receiver line on a grid row gives that row (float32
+    kernel, 1e-4 dB).  Adaptive sampling tests receivers in tiles (compiled.TILE_SYNC), which
+    groups a line's receivers differently from the row's, so the two are sampled at different
+    steps: each within the interpolation budget sampling_error (0.1 dB) of the every-step
+    result."""
+    exact = _phased_run("every_step")
+    row = int(np.argmin(np.abs(exact["y"] - 500.0)))
+    for key in ("LA_max", "SEL"):
+        np.testing.assert_allclose(exact[f"line_{key}"][0], exact[key][row], atol=1e-4)
+    adaptive = _phased_run("adaptive")
+    for key in ("LA_max", "SEL"):
+        np.testing.assert_allclose(adaptive[f"line_{key}"][0], exact[key][row], atol=0.1)
+        np.testing.assert_allclose(adaptive[key][row], exact[key][row], atol=0.1)
+
+
+def test_phases_lines_and_footprints_combine_into_the_totals():
+    """Per-phase LA,max combine by maximum and SEL by energy sum into the totals (1e-9 dB);
+    a receiver line's phases combine likewise into the line; the instantaneous
+    footprint at t = 20 s is the step LA of the first emission step at or after 20 s."""
+    r = _phased_run("adaptive")
     assert list(r["phase_numbers"]) == [1, 2, 3]
     assert list(r["phase_names"]) == ["approach", "overhead", "away"]
     np.testing.assert_allclose(r["phase_LA_max"].max(axis=0), r["LA_max"], atol=1e-9)
     sel = 10.0 * np.log10(np.sum(10.0 ** (r["phase_SEL"] / 10.0), axis=0))
     np.testing.assert_allclose(sel, r["SEL"], atol=1e-9)
-    row = int(np.argmin(np.abs(r["y"] - 500.0)))
-    np.testing.assert_allclose(r["line_LA_max"][0], r["LA_max"][row], atol=1e-4)
-    np.testing.assert_allclose(r["line_SEL"][0], r["SEL"][row], atol=1e-4)
-    np.testing.assert_allclose(r["line_phase_SEL"][:, 0], r["phase_SEL"][:, row], atol=1e-4)
+    np.testing.assert_allclose(r["line_phase_LA_max"].max(axis=0), r["line_LA_max"], atol=1e-9)
+    line_sel = 10.0 * np.log10(np.sum(10.0 ** (r["line_phase_SEL"] / 10.0), axis=0))
+    np.testing.assert_allclose(line_sel, r["line_SEL"], atol=1e-9)
     assert r["footprint_t"][0] == pytest.approx(20.0) and r["footprint_LA"].shape == (1,) + GRID.shape
     k = int(np.argmin(np.abs(r["t_emission"] - 20.0)))
     assert r["footprint_source"][0][0] == pytest.approx(r["source_x"][k])

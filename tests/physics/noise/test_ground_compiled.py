@@ -1,0 +1,67 @@
+"""The compiled ground effect against its numpy reference and w(z) against SciPy's.
+
+References: scipy.special.wofz (S. G. Johnson's Faddeeva package) for the Faddeeva function,
+tolerance 1e-12 relative; enoise.noise.ground_reflection.ground_effect_factor (the numpy
+implementation of the same formulas, itself checked against the exact reflected field in
+test_ground_reflection.py) for the band-averaged factor, tolerance 1e-11 relative.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numba import njit
+from scipy import special
+
+from enoise.noise import bands
+from enoise.noise.compiled import faddeeva
+from enoise.noise.delany_bazley import normalized_impedance
+from enoise.noise.geometry import path_geometry
+from enoise.noise.ground_reflection import ground_effect_factor, ground_effect_factor_points
+
+
+@njit
+def _faddeeva_array(z):
+    out = np.empty_like(z)
+    for i in range(z.size):
+        out[i] = faddeeva(z[i])
+    return out
+
+
+def test_faddeeva_matches_scipy_over_the_plane():
+    rng = np.random.default_rng(7)
+    r = 10.0 ** rng.uniform(-3.0, 3.7, 200_000)
+    angle = rng.uniform(-0.45 * np.pi, 1.45 * np.pi, r.size)
+    z = r * np.exp(1j * angle)
+    z = z[z.imag > -5.0]          # below, exp(-z^2) overflows for large |z| in both
+    z = np.concatenate([z, [0.0j, 1e-9 + 0j, 20.0 + 0j, 20j, -20j + 0.1, 19.999 + 0.3j]])
+    reference = special.wofz(z)
+    relative = np.abs(_faddeeva_array(z) - reference) / np.abs(reference)
+    assert relative.max() < 1e-12, relative.max()
+
+
+def _geometry(source_height):
+    d = 1.2 * np.sinh(np.linspace(0.0, np.arcsinh(30e3 / 1.2), 256))
+    r1, r2, cos_inc = path_geometry(source_height, 1.2, d)
+    return np.maximum(r1, 1.0), np.maximum(r2, 1.0), cos_inc   # as the tables (R_MIN)
+
+
+@pytest.mark.parametrize("source_height", [1.2, 10.0, 150.0, 1500.0])
+@pytest.mark.parametrize("phase_average", [True, False])
+@pytest.mark.parametrize("ground", ["grass", "hard", "array"])
+def test_ground_effect_points_match_the_numpy_reference(source_height, phase_average, ground):
+    f = bands.third_octave_bands(50.0, 10000.0)[1]
+    if ground == "grass":
+        z = lambda f_sub: normalized_impedance(f_sub, 200e3)  # noqa: E731
+    elif ground == "hard":
+        z = np.full(f.size, np.inf + 0j)
+    else:
+        z = normalized_impedance(f, 50e3)
+    r1, r2, cos_inc = _geometry(source_height)
+    compiled = ground_effect_factor_points(f, r1, r2, cos_inc, z, 340.3, n_sub=8,
+                                           phase_average=phase_average)
+    reference = ground_effect_factor(f[None, :], r1[:, None], r2[:, None], cos_inc[:, None],
+                                     z if callable(z) else z[None, :], 340.3, n_sub=8,
+                                     phase_average=phase_average)
+    assert compiled.shape == (256, f.size)
+    np.testing.assert_allclose(compiled, reference, rtol=1e-11, atol=1e-14)
