@@ -164,6 +164,7 @@ class JetNoise(Fmi2Slave):
     def terminate(self):
         if self.model is not None:
             m = self.model
+            m.wait()
             n_grid, n_obs = int(m.near_field.sum()), int(m.obs_near_field.sum())
             if n_grid or n_obs:
                 self.log(f"JetNoise: {n_grid} of {m.params.grid.count} grid receivers and {n_obs} "

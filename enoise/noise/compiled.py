@@ -331,7 +331,7 @@ def _sweep_bound(r_a, inverse, a, path_b, turn_b, level_b, path, turn, level, v_
     return s
 
 
-@njit(cache=True, parallel=True, fastmath=False)
+@njit(cache=True, parallel=True, nogil=True, fastmath=False)
 def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent,
                   n_sources, t, dt, inv_c, floor, total_acc, phase_acc, skipped_phase_acc,
                   source_acc, near, la_out, step_index, clock_index, prefix_dt, prefix_tdt,
@@ -575,7 +575,7 @@ def faddeeva(z):
     return 2.0 * np.exp(-z * z) - v
 
 
-@njit(cache=True, parallel=True, fastmath=False)
+@njit(cache=True, parallel=True, nogil=True, fastmath=False)
 def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_slice_width,
                          phase_average):
     """Ground-effect factor G [-] of points x bands, the sub-frequencies summed in order

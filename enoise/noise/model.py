@@ -47,6 +47,7 @@ any receiver's LA,max or SEL by more than the tolerance above the lowest level o
 from __future__ import annotations
 
 import collections
+import functools
 import json
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
@@ -537,12 +538,12 @@ class NoiseModel:
         corners_x = np.array([params.grid.x_min, params.grid.x_max])
         corners_y = np.array([params.grid.y_min, params.grid.y_max])
         self._corners = np.array(np.meshgrid(corners_x, corners_y)).reshape(2, -1)
-        self.grid_metrics = metrics.GridMetrics(params.grid.count)
+        self._grid_metrics = metrics.GridMetrics(params.grid.count)
         self._obs_x, self._obs_y = params.observers.points()
         n_obs = params.observers.count
         self.observer_metrics = metrics.GridMetrics(n_obs)
         self._obs_spectrum_at_max = np.full((n_obs, self.f.size), LEVEL_FLOOR_DB)
-        self.near_field = np.zeros(params.grid.count, dtype=bool)
+        self._near_field = np.zeros(params.grid.count, dtype=bool)
         self.obs_near_field = np.zeros(n_obs, dtype=bool)
         self.silent_source_steps = 0
         self._table_cache = None
@@ -553,7 +554,11 @@ class NoiseModel:
         self._sweep = None
         self._previous_phase: int | None = None
         self._last_inputs = None
-        self.grid_evaluations = 0
+        self._grid_evaluations = 0
+        # the adaptive kernel's calls of a step run on a second thread while the co-simulation
+        # goes on (comment "Concurrency" below); joined before anything reads their arrays
+        self._kernel_thread = None
+        self._pending = None
         self._source_cache: dict = {}
         self._source_table_kept = None
         self._term_cache = None
@@ -581,7 +586,7 @@ class NoiseModel:
         self._line_points = (np.tile(self._line_x, n_lines).astype(np.float32),
                              np.repeat(np.asarray(params.receiver_lines, dtype=float),
                                        self._line_x.size).astype(np.float32))
-        self.line_metrics = metrics.GridMetrics(n_lines * self._line_x.size)
+        self._line_metrics = metrics.GridMetrics(n_lines * self._line_x.size)
         self._footprints: dict[int, tuple[float, np.ndarray, np.ndarray]] = {}
         self._source_track: list[tuple[float, float, float]] = []
         self._LA_step_max: list[float] = []
@@ -775,6 +780,7 @@ class NoiseModel:
         """One emission step of the sources ``names`` given as kernel terms; ``inputs`` the
         inputs of each source's method (:func:`enoise.noise.sources.method_inputs`) or
         None."""
+        self.wait()   # the previous step's kernel calls
         phase = int(phase)
         if not (np.isfinite(t) and np.isfinite(dt) and dt > 0.0):
             raise ModelRangeError(f"emission step t = {t} s, dt = {dt} s: need finite t, dt > 0")
@@ -790,22 +796,18 @@ class NoiseModel:
         position, velocity = source.position, source.velocity
         n_s = len(names)
         table_s, terms = self._source_table(terms, n_s, position, axis, inputs)
-        table_p = self._propagation_table(source)
-        fused = None
+        table_p = fused = None
         if p.kernel == "compiled":
-            term = self._term_cache
-            if term is None or term[0] is not table_s or term[1] is not table_p:
-                r_far = float(np.float32(p.far_field_distance))  # as compiled_inputs
-                term = (table_s, table_p, term_table(self._table_cache[0], hr, table_s, table_p,
-                                                     r_far))
-                self._term_cache = term
-            fused = compiled_inputs(hr, position, axis, down, velocity, self.sound_speed,
-                                    table_s, table_p, far_field_distance=p.far_field_distance,
-                                    term=term[2])
-            # the receiver lines lie inside the grid's rectangle
-            check_compiled_coverage(fused, *self._grid_bounds)
+            if float(np.linalg.norm(velocity)) >= self.sound_speed:
+                raise ModelRangeError("compiled kernel: a source at or above the speed of sound "
+                                      "(Doppler factor <= 0)")
+            if self._adaptive:   # the kernel's tables are built on its thread (Concurrency)
+                fused = functools.partial(self._compiled_inputs, source, table_s, axis, down)
+            else:
+                fused, table_p = self._compiled_inputs(source, table_s, axis, down)
             lv = ll = None
         else:
+            table_p = self._propagation_table(source)
             lv = grid_source_levels(self._grid_x, self._grid_y, hr, position, axis, down,
                                     velocity, self.sound_speed, table_s, table_p,
                                     block=p.block, far_field_distance=p.far_field_distance)
@@ -828,14 +830,14 @@ class NoiseModel:
                                                              phase_line, bool(due), phase,
                                                              source, table_s.power)
         else:
-            self.grid_metrics.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
+            self._grid_metrics.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
             for k, acc in enumerate(self._source_grid):
                 acc.update(t, dt, lv.energy[k], lv.r1, lv.doppler, c)
             phase_grid.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
             if ll is not None:
-                self.line_metrics.update(t, dt, ll.LA, ll.r1, ll.doppler, c)
+                self._line_metrics.update(t, dt, ll.LA, ll.r1, ll.doppler, c)
                 phase_line.update(t, dt, ll.LA, ll.r1, ll.doppler, c)
-            self.near_field |= lv.near_field
+            self._near_field |= lv.near_field
             la_step_max = float(lv.LA.max()) if lv.LA.size else LEVEL_FLOOR_DB
             la_grid = lv.LA.astype(float)
         self._source_track.append((source.x, source.y, source.h))
@@ -877,6 +879,25 @@ class NoiseModel:
                      if p.observers.count else np.zeros(0))
         return [(s, c, _Presampled(fn, theta_table, theta_obs)) for s, c, fn in terms]
 
+    def _compiled_inputs(self, source: SourceState, table_s, axis, down):
+        """(CompiledInputs, propagation table) of a step: the propagation table
+        (:meth:`_propagation_table`), the term table (kept while both tables are) and the
+        geometry scalars, checked to cover the grid."""
+        p = self.params
+        table_p = self._propagation_table(source)
+        term = self._term_cache
+        if term is None or term[0] is not table_s or term[1] is not table_p:
+            r_far = float(np.float32(p.far_field_distance))  # as compiled_inputs
+            term = (table_s, table_p, term_table(self._table_cache[0], p.receiver_height,
+                                                 table_s, table_p, r_far))
+            self._term_cache = term
+        fused = compiled_inputs(p.receiver_height, source.position, axis, down, source.velocity,
+                                self.sound_speed, table_s, table_p,
+                                far_field_distance=p.far_field_distance, term=term[2])
+        # the receiver lines lie inside the grid's rectangle
+        check_compiled_coverage(fused, *self._grid_bounds)
+        return fused, table_p
+
     def _accumulate_compiled(self, fused, t: float, dt: float, phase_grid, phase_line,
                              keep_levels: bool, phase: int = 1, source: SourceState | None = None,
                              terms_power: np.ndarray | None = None):
@@ -893,41 +914,108 @@ class NoiseModel:
         if self._adaptive:
             sweep = self._adaptive_step_data(t, dt, phase, source, terms_power)
             force = keep_levels or sweep[4]
-            previous = self._last_inputs
-            if previous is not None and sweep[1] * float(sweep[3].max()) + sweep[2] > JUMP_SWEEP:
-                # a jump in this step: the last sample before it, where the jump would take
-                # the sweep above 1 (compiled.adaptive_step, catch_up)
-                p_fused, p_t, p_dt, p_phase = previous
-                acc = self._phase_accumulators(p_phase)
-                catch = (*sweep[:4], False, p_phase)
-                self._run_adaptive("grid", p_fused, p_t, p_dt, acc[0], np.empty(0), catch,
-                                   False, catch_up=True, step_index=self._schedules["grid"].steps - 2)
-                if lines:
-                    self._run_adaptive("line", p_fused, p_t, p_dt, acc[2], np.empty(0), catch,
-                                       False, catch_up=True,
-                                       step_index=self._schedules["line"].steps - 2)
-            stats = self._run_adaptive("grid", fused, t, dt, phase_grid, la_grid, sweep, force)
-            if lines:
-                self._run_adaptive("line", fused, t, dt, phase_line, np.empty(0), sweep, force)
-            self._last_inputs = (fused, float(t), float(dt), phase)
+            self._count_steps(phase_grid, phase_line, lines)
+            job = functools.partial(self._adaptive_job, fused, t, dt, phase, phase_grid,
+                                    phase_line, la_grid, sweep, force)
+            if keep_levels or not self._grid_x.size:
+                stats = job()   # the step's levels are kept now
+            else:
+                self._submit(job, len(self._LA_step_max))
+                return float("nan"), None
         else:
             stats = source_step(self._grid_x, self._grid_y, *fused.args(), float(t), float(dt),
-                                inv_c, floor, self.grid_metrics.rows, phase_grid.rows,
-                                self._source_grid_rows, self.near_field, la_grid)
-            self.grid_evaluations += self._grid_x.size
+                                inv_c, floor, self._grid_metrics.rows, phase_grid.rows,
+                                self._source_grid_rows, self._near_field, la_grid)
+            self._grid_evaluations += self._grid_x.size
             if lines:
                 n_line = self._line_points[0].size
                 source_step(self._line_points[0], self._line_points[1], *fused.args(),
-                            float(t), float(dt), inv_c, floor, self.line_metrics.rows,
+                            float(t), float(dt), inv_c, floor, self._line_metrics.rows,
                             phase_line.rows, np.zeros((3, 0, n_line)),
                             np.zeros(n_line, dtype=bool), np.empty(0))
-        self.grid_metrics.steps += 1
-        phase_grid.steps += 1
-        if lines:
-            self.line_metrics.steps += 1
-            phase_line.steps += 1
+            self._count_steps(phase_grid, phase_line, lines)
         la_max = float(stats[0]) if self._grid_x.size else LEVEL_FLOOR_DB
         return la_max, (la_grid if keep_levels else None)
+
+    def _count_steps(self, phase_grid, phase_line, lines: bool) -> None:
+        self._grid_metrics.steps += 1
+        phase_grid.steps += 1
+        if lines:
+            self._line_metrics.steps += 1
+            phase_line.steps += 1
+
+    def _adaptive_job(self, make_inputs, t, dt, phase, phase_grid, phase_line, la_grid, sweep,
+                      force):
+        """The kernel's part of an adaptive step (on the kernel thread, Concurrency below):
+        the step's compiled inputs (``make_inputs()``, :meth:`_compiled_inputs`), the catch-up
+        of a jump, the grid and the receiver lines; returns the grid call's stats."""
+        fused = make_inputs()[0]
+        lines = bool(self.params.receiver_lines)
+        previous = self._last_inputs
+        calls = []
+        if previous is not None and sweep[1] * float(sweep[3].max()) + sweep[2] > JUMP_SWEEP:
+            # a jump in this step: the last sample before it, where the jump would take
+            # the sweep above 1 (compiled.adaptive_step, catch_up)
+            p_fused, p_t, p_dt, p_phase = previous
+            acc = self._phase_accumulators(p_phase)
+            catch = (*sweep[:4], False, p_phase)
+            calls.append(self._adaptive_call("grid", p_fused, p_t, p_dt, acc[0], np.empty(0),
+                                             catch, False, catch_up=True,
+                                             step_index=self._schedules["grid"].steps - 2))
+            if lines:
+                calls.append(self._adaptive_call("line", p_fused, p_t, p_dt, acc[2],
+                                                 np.empty(0), catch, False, catch_up=True,
+                                                 step_index=self._schedules["line"].steps - 2))
+        calls.append(self._adaptive_call("grid", fused, t, dt, phase_grid, la_grid, sweep, force))
+        if lines:
+            calls.append(self._adaptive_call("line", fused, t, dt, phase_line, np.empty(0),
+                                             sweep, force))
+        self._last_inputs = (fused, float(t), float(dt), phase)
+        return self._run_calls(calls)
+
+    # Concurrency.  With adaptive receiver sampling the kernel's part of a step (_adaptive_job:
+    # the propagation and term tables, compiled.adaptive_step, compiled without the GIL) runs
+    # on one second thread while this thread goes on with the observers and the
+    # co-simulation with the flight and engine steps; the next step, the completion test,
+    # result(), finish(), wait(), pickling and the public grid properties join it first.  It
+    # reads and writes only the tables' caches, the grid and line accumulators and schedules,
+    # which nothing else touches in between, so results are those of running it in place, to
+    # the bit.
+
+    def _submit(self, job, step_index: int) -> None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        if self._kernel_thread is None:
+            self._kernel_thread = ThreadPoolExecutor(1, thread_name_prefix="enoise-noise-kernel")
+        self._pending = (self._kernel_thread.submit(job), step_index)
+
+    def wait(self) -> None:
+        """Join the compiled calls still running (Concurrency, above): afterwards every grid
+        and line array, the step maxima and ``grid_evaluations`` are up to date."""
+        if self._pending is None:
+            return
+        future, step_index = self._pending
+        self._pending = None
+        stats = future.result()   # raises what the calls raised
+        self._LA_step_max[step_index] = float(stats[0])
+
+    def __getstate__(self):
+        self.wait()
+        state = self.__dict__.copy()
+        state["_kernel_thread"] = None   # a thread is not copied; a copy starts its own
+        return state
+
+    def _run_calls(self, calls):
+        """Run :meth:`_adaptive_call` results in order; the stats of the last grid call."""
+        from .compiled import adaptive_step
+
+        stats = None
+        for which, args in calls:
+            out = adaptive_step(*args)
+            if which == "grid":
+                self._grid_evaluations += int(out[2])
+                stats = out
+        return stats
 
     def _adaptive_step_data(self, t, dt, phase, source, terms_power):
         """(V dt, beta, level sweep, 1/angle-step table (StepSweep.step), phase changed,
@@ -954,24 +1042,23 @@ class NoiseModel:
         self._previous_phase = phase
         return (*sweep, changed, previous if changed else phase)
 
-    def _run_adaptive(self, which, fused, t, dt, phase_acc, la_out, sweep, force,
-                      catch_up=False, step_index=None):
-        """:func:`enoise.noise.compiled.adaptive_step` on the grid (``which`` "grid") or the
-        receiver lines ("line"); ``sweep`` from :meth:`_adaptive_step_data`."""
-        from .compiled import adaptive_step
-
+    def _adaptive_call(self, which, fused, t, dt, phase_acc, la_out, sweep, force,
+                       catch_up=False, step_index=None):
+        """(which, arguments) of :func:`enoise.noise.compiled.adaptive_step` on the grid
+        (``which`` "grid") or the receiver lines ("line"); ``sweep`` from
+        :meth:`_adaptive_step_data`; checked here, run by :meth:`_run_calls`."""
         sched = self._schedules[which]
         if which == "grid":
-            x, y, rows, sources, near = (self._grid_x, self._grid_y, self.grid_metrics.rows,
-                                         self._source_grid_rows, self.near_field)
+            x, y, rows, sources, near = (self._grid_x, self._grid_y, self._grid_metrics.rows,
+                                         self._source_grid_rows, self._near_field)
         else:
-            x, y, rows = self._line_points[0], self._line_points[1], self.line_metrics.rows
+            x, y, rows = self._line_points[0], self._line_points[1], self._line_metrics.rows
             sources, near = np.zeros((3, 0, x.size)), np.zeros(x.size, dtype=bool)
         skipped = self._phase_accumulators(sweep[5])[0 if which == "grid" else 2]
         if sched.last_g.shape != (1 + fused.n_sources, x.size):  # the kernel does not check
             raise ModelRangeError(f"adaptive sampling: state of shape {sched.last_g.shape} for "
                                   f"{fused.n_sources} sources and {x.size} receivers")
-        stats = adaptive_step(x, y, *fused.args(), float(t), float(dt), 1.0 / self.sound_speed,
+        return which, (x, y, *fused.args(), float(t), float(dt), 1.0 / self.sound_speed,
                               10.0 ** (LEVEL_FLOOR_DB / 10.0), rows, phase_acc.rows,
                               skipped.rows, sources, near, la_out,
                               sched.steps - 1 if step_index is None else step_index,
@@ -980,22 +1067,24 @@ class NoiseModel:
                               sched.last_step, sched.last_g, sched.r_eval, sched.inverse_step,
                               sweep[3], sched.tile_r, sched.tile_inverse, sched.tile_step,
                               sweep[0], sweep[1], sweep[2], bool(force), bool(catch_up))
-        if which == "grid":
-            self.grid_evaluations += int(stats[2])
-        return stats
 
     def finish(self) -> None:
         """Account for the emission steps not yet evaluated at some receivers (adaptive
         receiver sampling): every such receiver is evaluated with the last step's source and
         the steps in between interpolated.  Idempotent; called by :meth:`result`."""
+        self.wait()
         if self._last_inputs is None:
             return
         fused, t, dt, phase = self._last_inputs
         accumulators = self._phase_accumulators(phase)
         for which, acc in (("grid", accumulators[0]), ("line", accumulators[2])):
             if self._schedules[which].pending():
-                self._run_adaptive(which, fused, t, dt, acc, np.empty(0),
-                                   (0.0, 0.0, 0.0, self._sweep._inverse, False, phase), True)
+                self._run_calls([self._adaptive_call(
+                    which, fused, t, dt, acc, np.empty(0),
+                    (0.0, 0.0, 0.0, self._sweep._inverse, False, phase), True)])
+        if self._kernel_thread is not None:   # idle now; a later step starts another
+            self._kernel_thread.shutdown(wait=True)
+            self._kernel_thread = None
 
     def _phase_accumulators(self, phase: int):
         """(grid, observer, line) GridMetrics of a phase, created at its first step."""
@@ -1003,7 +1092,7 @@ class NoiseModel:
         if acc is None:
             p = self.params
             acc = (metrics.GridMetrics(p.grid.count), metrics.GridMetrics(p.observers.count),
-                   metrics.GridMetrics(self.line_metrics.LA_max.size))
+                   metrics.GridMetrics(self._line_metrics.LA_max.size))
             self._phase_metrics[phase] = acc
         return acc
 
@@ -1048,15 +1137,18 @@ class NoiseModel:
         if speed <= 0.0 or not footprint_completion.receding(
                 self._corners[0], self._corners[1], source.x, source.y, source.vx, source.vy):
             return
+        self.wait()   # the grid's accumulators and the step's propagation table are read below
+        if table_p is None:
+            table_p = self._table_cache[2]   # the one the step used (_propagation_table)
         p = self.params
         window_db = np.max(np.array([w[1] for w in window]), axis=0)
         bound = footprint_completion.tail_bound(
             window_db, table_s, table_p, speed, self.sound_speed, self.propagation.alpha,
             self.propagation.weighting, (source.h, p.receiver_height))
         axis = body_x_axis(source.phi, source.theta, source.psi)
-        checks = [(self._grid_x, self._grid_y, self.grid_metrics)]
+        checks = [(self._grid_x, self._grid_y, self._grid_metrics)]
         if p.receiver_lines:
-            checks.append((self._line_points[0], self._line_points[1], self.line_metrics))
+            checks.append((self._line_points[0], self._line_points[1], self._line_metrics))
         # the receivers that failed the last test are tested first: while one of them still
         # fails, the footprint is incomplete without testing the others
         for which, (gx, gy, gm) in enumerate(checks):
@@ -1102,6 +1194,30 @@ class NoiseModel:
         return float(np.sum(behind)) / max(x.size * y.size, 1)
 
     # ------------------------------------------------------------------ outputs
+    @property
+    def grid_metrics(self) -> metrics.GridMetrics:
+        """Running LA,max, its time and the exposure of every grid receiver."""
+        self.wait()
+        return self._grid_metrics
+
+    @property
+    def line_metrics(self) -> metrics.GridMetrics:
+        """As :attr:`grid_metrics` for the receiver-line points."""
+        self.wait()
+        return self._line_metrics
+
+    @property
+    def near_field(self) -> np.ndarray:
+        """Grid receivers that came within far_field_distance of the source (bool)."""
+        self.wait()
+        return self._near_field
+
+    @property
+    def grid_evaluations(self) -> int:
+        """Grid receiver evaluations so far (every receiver in every step: steps x n)."""
+        self.wait()
+        return self._grid_evaluations
+
     @property
     def steps(self) -> int:
         """Emission steps taken."""
@@ -1167,7 +1283,7 @@ class NoiseModel:
         shape = p.grid.shape
         n_obs = p.observers.count
         n_b = self.f.size
-        gm, om = self.grid_metrics, self.observer_metrics
+        gm, om = self._grid_metrics, self.observer_metrics
         stack = (lambda lst, tail: np.array(lst) if lst else np.zeros((0,) + tail))
         meta = {
             "model": "enoise.noise.model.NoiseModel",
@@ -1181,13 +1297,13 @@ class NoiseModel:
                       "obs_band_levels": "dB re 20 uPa, unweighted"},
             "level_floor_dB": LEVEL_FLOOR_DB,
             "far_field_distance_m": p.far_field_distance,
-            "near_field_receivers": int(self.near_field.sum()),
+            "near_field_receivers": int(self._near_field.sum()),
             "near_field_observers": int(self.obs_near_field.sum()),
             "silent_source_steps": self.silent_source_steps,
             "receiver_sampling": "adaptive" if self._adaptive else "every_step",
-            "grid_evaluations": self.grid_evaluations,
+            "grid_evaluations": self._grid_evaluations,
             "source_table_reuses": self.source_reuses,
-            "grid_evaluation_share": (self.grid_evaluations
+            "grid_evaluation_share": (self._grid_evaluations
                                       / max(self.steps * self._grid_x.size, 1)),
             "phase_names": {str(k): self.phase_name(k) for k in sorted(self._phase_metrics)},
             "footprint_complete": self.footprint_complete,
@@ -1209,7 +1325,7 @@ class NoiseModel:
             "obs_LA": stack(self._obs_LA, (n_obs,)),
             "obs_OASPL": stack(self._obs_OASPL, (n_obs,)),
             "obs_band_levels": stack(self._obs_band_levels, (n_obs, n_b)),
-            "near_field": self.near_field.reshape(shape).copy(),
+            "near_field": self._near_field.reshape(shape).copy(),
             "obs_near_field": self.obs_near_field.copy(),
             **self._source_result(),
             **self._segment_result(),
@@ -1249,7 +1365,7 @@ class NoiseModel:
         n_p = len(phases)
         stack = (lambda arrays, tail: np.array(arrays).reshape((n_p,) + tail) if n_p
                  else np.zeros((0,) + tail))
-        lm = self.line_metrics
+        lm = self._line_metrics
         fp = [self._footprints[k] for k in sorted(self._footprints)]
         track = np.array(self._source_track, dtype=float).reshape(-1, 3)
         return {

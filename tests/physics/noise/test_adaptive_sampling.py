@@ -104,6 +104,7 @@ def test_evaluation_intervals_respect_the_angle_bound():
     for k in range(1, 401):
         x = -2000.0 + 10.0 * k
         m.step_spectrum(0.1 * k, 0.1, _source(x=x, vx=100.0), spectrum)
+        m.wait()   # the step's kernel calls run on a second thread
         r = np.sqrt((gx - x) ** 2 + gy**2 + (300.0 - 1.2) ** 2)
         evaluated = m._schedules["grid"].last_step == k - 1
         swept[~evaluated] += 10.0 / r[~evaluated]
