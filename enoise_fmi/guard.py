@@ -503,7 +503,7 @@ class GuardedSlave(Fmi2Slave):
     _NOT_STATE = frozenset({"vars", "instance_name", "resources", "visible", "log_queue", "guid",
                             "author", "license", "version", "copyright", "modelName",
                             "description", "default_experiment", "_recent", "_previewing",
-                            "_init_depth"})
+                            "_init_depth", "_range_checks"})
 
     def _get_fmu_state(self):
         """fmi2GetFMUstate: a deep copy of every attribute of the instance (registered
@@ -544,26 +544,31 @@ class GuardedSlave(Fmi2Slave):
         """Raise ValueError naming every parameter or input (``causality``) of this FMU outside
         its range of :mod:`enoise_fmi.ranges` (or, for Strings, not an allowed value)."""
         name = type(self).__name__
-        limits, choices = ranges_of(name), choices_of(name)
+        checks = self.__dict__.setdefault("_range_checks", {})
+        if causality not in checks:   # the variables and their ranges are fixed: listed once
+            limits, choices = ranges_of(name), choices_of(name)
+            checks[causality] = (
+                [(var, *limits[var.name]) for var in self.vars.values()
+                 if var.causality == causality and var.name in limits],
+                [(var, choices[var.name]) for var in self.vars.values()
+                 if var.causality == causality and var.name not in limits
+                 and var.name in choices])
+        ranged, chosen = checks[causality]
         problems = []
-        for var in self.vars.values():
-            if var.causality != causality:
-                continue
-            if var.name in limits:
-                lo, hi = limits[var.name]
-                try:
-                    value = float(var.getter())
-                except (TypeError, ValueError):
-                    value = math.nan
-                if not math.isfinite(value):
-                    problems.append(f"{var.name} = {value!r} is not a finite number")
-                elif not lo <= value <= hi:
-                    problems.append(f"{var.name} = {value!r} outside its range {lo:g}..{hi:g}")
-            elif var.name in choices:
-                value = var.getter()
-                if value not in choices[var.name]:
-                    allowed = ", ".join(repr(c) for c in choices[var.name])
-                    problems.append(f"{var.name} = {value!r}; allowed: {allowed}")
+        for var, lo, hi in ranged:
+            try:
+                value = float(var.getter())
+            except (TypeError, ValueError):
+                value = math.nan
+            if not math.isfinite(value):
+                problems.append(f"{var.name} = {value!r} is not a finite number")
+            elif not lo <= value <= hi:
+                problems.append(f"{var.name} = {value!r} outside its range {lo:g}..{hi:g}")
+        for var, allowed_values in chosen:
+            value = var.getter()
+            if value not in allowed_values:
+                allowed = ", ".join(repr(c) for c in allowed_values)
+                problems.append(f"{var.name} = {value!r}; allowed: {allowed}")
         if problems:
             kind = "parameter" if causality == Fmi2Causality.parameter else "input"
             raise ValueError(f"{name} {kind}s out of range: " + "; ".join(problems))
