@@ -20,7 +20,9 @@ to run.  :func:`source_step` (every receiver in every step) is serial: with Open
 waiting threads it became up to three times slower on a busy two-core machine
 (benchmarks/bench_takeoff.py).  :func:`adaptive_step` runs its chunks on numba's threads
 (``prange``; OMP_WAIT_POLICY=PASSIVE, below): 1.67 times faster on two cores, results
-bit-identical for any thread count.
+bit-identical for any thread count; it and :func:`ground_effect_points` release the GIL
+(``nogil``), so the noise model runs them on a thread of its own while the co-simulation goes
+on (enoise.noise.model, comment "Concurrency").
 
 Compile cache.  The functions are compiled on first use and cached on disk
 (``cache=True``).  numba's own cache locators key the cache on the source file's folder,
@@ -298,7 +300,10 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 # by at most a factor exp(angle_step_k) and the source level by at most level_step (up to the
 # change of the step's rates over one step).  Receivers are tested in tiles of TILE: a tile
 # whose bound with its smallest r_a, largest 1/angle_step and oldest a stays below 1 is
-# skipped as a whole.  A jump (the body axes or the source changing by much in one step,
+# skipped as a whole; a tile with a receiver due also evaluates its receivers whose bound
+# exceeds TILE_SYNC (evaluating early is never less accurate), so that its receivers keep
+# evaluating together (measured on the take-off's complete footprint at 50 m: 16 % more
+# evaluations, 2.9 times fewer receiver bound tests, the kernel 20 % faster).  A jump (the body axes or the source changing by much in one step,
 # e.g. a re-trim) would leave the last sample before it unevaluated: the receivers whose bound
 # the jump takes above 1 are first evaluated at the previous step, with its inputs
 # (catch-up).  angle_step_k is set at each evaluation from the source's directivity around
