@@ -212,6 +212,22 @@ def _q(k, r2, cos_theta, beta):
     return rp + (1.0 - rp) * (1.0 + 1j * SQRT_PI * w * special.wofz(w))
 
 
+def _check_ground_effect_arguments(f_band, r1, r2, c, n_sub) -> int:
+    """The checks of :func:`ground_effect_factor` on validated arrays; returns n_sub."""
+    if not np.all(np.isfinite(f_band)) or np.any(f_band <= 0.0):
+        raise ModelRangeError("ground_effect_factor: frequencies must be finite and > 0 Hz")
+    if not (np.all(np.isfinite(r1)) and np.all(np.isfinite(r2))) or np.any(r1 <= 0.0):
+        raise ModelRangeError("ground_effect_factor: path lengths must be finite and r1 > 0")
+    if np.any(r2 < r1 * (1.0 - 1e-12)):
+        raise ModelRangeError("ground_effect_factor: the image path r2 must not be shorter than the direct path r1")
+    if not np.all(np.isfinite(c)) or np.any(c <= 0.0):
+        raise ModelRangeError("ground_effect_factor: speed of sound must be finite and > 0 m/s")
+    n_sub = int(n_sub)
+    if n_sub < 1:
+        raise ModelRangeError(f"ground_effect_factor: n_sub must be >= 1, got {n_sub}")
+    return n_sub
+
+
 def ground_effect_factor(
     f_band,
     r1,
@@ -273,18 +289,8 @@ def ground_effect_factor(
     r1 = np.asarray(r1, dtype=float)
     r2 = np.asarray(r2, dtype=float)
     c = np.asarray(c, dtype=float)
-    if not np.all(np.isfinite(f_band)) or np.any(f_band <= 0.0):
-        raise ModelRangeError("ground_effect_factor: frequencies must be finite and > 0 Hz")
-    if not (np.all(np.isfinite(r1)) and np.all(np.isfinite(r2))) or np.any(r1 <= 0.0):
-        raise ModelRangeError("ground_effect_factor: path lengths must be finite and r1 > 0")
-    if np.any(r2 < r1 * (1.0 - 1e-12)):
-        raise ModelRangeError("ground_effect_factor: the image path r2 must not be shorter than the direct path r1")
-    if not np.all(np.isfinite(c)) or np.any(c <= 0.0):
-        raise ModelRangeError("ground_effect_factor: speed of sound must be finite and > 0 m/s")
+    n_sub = _check_ground_effect_arguments(f_band, r1, r2, c, n_sub)
     cos_theta = _check_cos(cos_theta_incidence)
-    n_sub = int(n_sub)
-    if n_sub < 1:
-        raise ModelRangeError(f"ground_effect_factor: n_sub must be >= 1, got {n_sub}")
     ratio_sub = bands.sub_band_frequencies(1.0, n_sub)
     half_slice = 10.0 ** (1.0 / (20.0 * n_sub))
     half_relative_slice_width = 0.5 * (half_slice - 1.0 / half_slice)
@@ -368,19 +374,9 @@ def ground_effect_factor_points(f_band, r1, r2, cos_theta_incidence, Z: Impedanc
     r2 = np.ascontiguousarray(r2, dtype=float)
     if f_band.ndim != 1 or r1.ndim != 1 or r1.shape != r2.shape:
         raise ModelRangeError("ground_effect_factor_points: f_band (n_bands,), r1 and r2 (n,)")
-    if not np.all(np.isfinite(f_band)) or np.any(f_band <= 0.0):
-        raise ModelRangeError("ground_effect_factor: frequencies must be finite and > 0 Hz")
-    if not (np.all(np.isfinite(r1)) and np.all(np.isfinite(r2))) or np.any(r1 <= 0.0):
-        raise ModelRangeError("ground_effect_factor: path lengths must be finite and r1 > 0")
-    if np.any(r2 < r1 * (1.0 - 1e-12)):
-        raise ModelRangeError("ground_effect_factor: the image path r2 must not be shorter than the direct path r1")
     c = float(c)
-    if not np.isfinite(c) or c <= 0.0:
-        raise ModelRangeError("ground_effect_factor: speed of sound must be finite and > 0 m/s")
+    n_sub = _check_ground_effect_arguments(f_band, r1, r2, c, n_sub)
     cos_theta = np.ascontiguousarray(np.broadcast_to(_check_cos(cos_theta_incidence), r1.shape))
-    n_sub = int(n_sub)
-    if n_sub < 1:
-        raise ModelRangeError(f"ground_effect_factor: n_sub must be >= 1, got {n_sub}")
     f_sub = f_band[None, :] * bands.sub_band_frequencies(1.0, n_sub)[:, None]   # (n_sub, n_bands)
     beta = _admittance(Z(f_sub)) if callable(Z) else _admittance(Z)
     beta = np.ascontiguousarray(np.broadcast_to(beta, f_sub.shape), dtype=complex)
