@@ -81,3 +81,30 @@ def test_source_figures_and_shares(tmp_path):
     share = source_shares(np.array([[90 + 10 * np.log10(0.75), 90 + 10 * np.log10(0.25)],
                                     [-np.inf, -np.inf]]))
     np.testing.assert_allclose(share, [[75.0, 25.0], [0.0, 0.0]], atol=1e-9)
+
+
+def test_source_figures_drawn_by_the_worker_process_equal_those_drawn_here(tmp_path, monkeypatch):
+    """The noise-source figures come from a second process (FigureWorker) when the result has
+    several sources; drawn here instead (worker=False), or here because no process can be
+    started, they are the same files, byte for byte (matplotlib's Agg output is deterministic)."""
+    import concurrent.futures
+    import os
+
+    from enoise.post.figures import FigureWorker, draw_figures
+    from enoise.post.result import load_result
+
+    res = load_result(write_takeoff_folder(tmp_path / "s", sources=True))
+    assert FigureWorker.worthwhile(res) == ((os.cpu_count() or 1) > 1)
+    by_worker = draw_figures(res, tmp_path / "worker", worker=True)
+    here = draw_figures(res, tmp_path / "here", worker=False)
+
+    def refuse(*args, **kwargs):
+        raise OSError("no process can be started here")
+
+    monkeypatch.setattr(concurrent.futures, "ProcessPoolExecutor", refuse)
+    fallback = draw_figures(res, tmp_path / "fallback", worker=True)
+    names = [p.name for p in here]
+    assert [p.name for p in by_worker] == names == [p.name for p in fallback]
+    assert sum(n.startswith("sources_obs") for n in names) == 3
+    for a, b, c in zip(by_worker, here, fallback):
+        assert a.read_bytes() == b.read_bytes() == c.read_bytes(), a.name
