@@ -162,9 +162,13 @@ class JetNoise(Fmi2Slave):
         return True
 
     def terminate(self):
+        last_step_failed = None
         if self.model is not None:
             m = self.model
-            m.wait()
+            try:
+                m.wait()   # the last step's kernel part (NoiseModel, comment "Concurrency")
+            except EnoiseError as exc:   # reported once the results up to it are written
+                last_step_failed = exc
             n_grid, n_obs = int(m.near_field.sum()), int(m.obs_near_field.sum())
             if n_grid or n_obs:
                 self.log(f"JetNoise: {n_grid} of {m.params.grid.count} grid receivers and {n_obs} "
@@ -182,3 +186,5 @@ class JetNoise(Fmi2Slave):
             except (OSError, EnoiseError) as exc:
                 self._fail(f"JetNoise: cannot write result_path = {self.result_path!r}: {exc}")
             self.log(f"JetNoise: wrote {path} ({self.model.steps} emission steps)", Fmi2Status.ok)
+        if last_step_failed is not None:
+            self._fail(f"JetNoise: the last emission step failed: {last_step_failed}")

@@ -206,3 +206,29 @@ def test_complete_takeoff_footprint_within_the_guard():
     fast, ref = _guard(200.0, None)
     assert fast.footprint_complete
     assert fast.grid_evaluations < 0.2 * fast.steps * fast.params.grid.count
+
+
+def test_a_failure_on_the_kernel_thread_surfaces_once_and_keeps_the_results():
+    """The kernel's part of a step runs on a second thread (NoiseModel, "Concurrency"): an
+    error there is raised by the next join (here wait()), once; the results up to the failed
+    step are still written, with the failed step's grid maximum left NaN."""
+    from enoise.errors import ModelRangeError
+
+    m = _model("adaptive")
+    spectrum = _flat_spectrum(130.0)
+    for k in range(1, 6):
+        m.step_spectrum(0.1 * k, 0.1, _source(x=-2000.0 + 10.0 * k, vx=100.0), spectrum)
+    m.wait()
+    sel_before = m.grid_metrics.SEL.copy()
+
+    def broken(*args):
+        raise ModelRangeError("injected failure")
+
+    m._compiled_inputs = broken
+    m.step_spectrum(0.6, 0.1, _source(x=-1940.0, vx=100.0), spectrum)
+    with pytest.raises(ModelRangeError, match="injected failure"):
+        m.wait()
+    m.wait()   # raised once
+    r = m.result()
+    assert np.all(np.isfinite(r["SEL"])) and np.all(r["SEL"] >= sel_before.reshape(r["SEL"].shape) - 1e-9)
+    assert np.isnan(r["LA_step_max"][-1]) and np.all(np.isfinite(r["LA_step_max"][:-1]))
