@@ -303,13 +303,14 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 # skipped as a whole; a tile with a receiver due also evaluates its receivers whose bound
 # exceeds TILE_SYNC (evaluating early is never less accurate), so that its receivers keep
 # evaluating together (measured on the take-off's complete footprint at 50 m: 16 % more
-# evaluations, 2.9 times fewer receiver bound tests, the kernel 20 % faster).  A jump (the body axes or the source changing by much in one step,
-# e.g. a re-trim) would leave the last sample before it unevaluated: the receivers whose bound
-# the jump takes above 1 are first evaluated at the previous step, with its inputs
-# (catch-up).  angle_step_k is set at each evaluation from the source's directivity around
-# the receiver's emission angle (enoise.noise.sampling.angle_steps: the interpolation error of
-# a parabolic peak stays within a set budget).  A forced step evaluates every receiver
-# (flight-phase changes, kept footprints, the end of the run).
+# evaluations, 2.9 times fewer receiver bound tests, the kernel 20 % faster).  A jump (the
+# body axes or the source changing by much in one step, e.g. a re-trim) would leave the last
+# sample before it unevaluated: the receivers whose bound the jump takes above 1 are first
+# evaluated at the previous step, with its inputs (catch-up).  angle_step_k is set at each
+# evaluation from the source's directivity around the receiver's emission angle
+# (enoise.noise.sampling.angle_steps: the interpolation error of a parabolic peak stays within
+# a set budget).  A forced step evaluates every receiver (flight-phase changes, kept
+# footprints, the end of the run).
 # ---------------------------------------------------------------------------------------------
 
 #: Receivers per tile of the adaptive kernel's bound test (consecutive receivers; a chunk of
@@ -436,8 +437,7 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 due = due or bound[k - lo] > 1.0
             if not due:
                 continue
-            evaluated = False
-            for k in range(lo, hi):
+            for k in range(lo, hi):   # a due receiver is past TILE_SYNC: one at least
                 if bound[k - lo] <= TILE_SYNC:
                     continue
                 a = last_step[k]
@@ -483,21 +483,19 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                     last_g[1 + s_i, k] = g_s
                 last_step[k] = step_index
                 r_eval[k] = r1
-                evaluated = True
                 la_hi, dop_lo = _record(k, la, doppler, is_near, near, store, la_out, la_hi,
                                         dop_lo)
                 count += 1.0
-            if evaluated or tile_step[tile] < 0:
-                r_lo = r_eval[lo]
-                inv_hi = inverse_step[lo]
-                a_lo = last_step[lo]
-                for k in range(lo + 1, hi):
-                    r_lo = min(r_lo, r_eval[k])
-                    inv_hi = max(inv_hi, inverse_step[k])
-                    a_lo = min(a_lo, last_step[k])
-                tile_r[tile] = r_lo
-                tile_inverse[tile] = inv_hi
-                tile_step[tile] = a_lo
+            r_lo = r_eval[lo]
+            inv_hi = inverse_step[lo]
+            a_lo = last_step[lo]
+            for k in range(lo + 1, hi):
+                r_lo = min(r_lo, r_eval[k])
+                inv_hi = max(inv_hi, inverse_step[k])
+                a_lo = min(a_lo, last_step[k])
+            tile_r[tile] = r_lo
+            tile_inverse[tile] = inv_hi
+            tile_step[tile] = a_lo
         stats[c, 0] = la_hi
         stats[c, 1] = dop_lo
         stats[c, 2] = count
@@ -552,9 +550,10 @@ _INV_SQRT_PI = 1.0 / math.sqrt(math.pi)
 def faddeeva(z):
     """The Faddeeva function w(z) = exp(-z^2) erfc(-i z) [-], complex z.
 
-    Upper half-plane: for |z| < 20 Weideman's rational approximation with N = 32 terms
-    (SIAM J. Numer. Anal. 31(5), 1994, eq. (3.10): w(z) = 2 p(Z) / (L - i z)^2 +
-    1 / (sqrt(pi) (L - i z)), Z = (L + i z) / (L - i z), p the polynomial of the a_n),
+    Upper half-plane: for |z| < 20 Weideman's rational series with N = 32 terms
+    (J. A. C. Weideman, SIAM J. Numer. Anal. 31(5), 1994, pp. 1497-1518: w(z) =
+    2 p(Z) / (L - i z)^2 + 1 / (sqrt(pi) (L - i z)), Z = (L + i z) / (L - i z), p the
+    polynomial of the a_n of :func:`_weideman_coefficients`, L = sqrt(N / sqrt 2)),
     beyond it the asymptotic series w(z) ~ i / (sqrt(pi) z) sum_n (2n - 1)!! / (2 z^2)^n
     (Abramowitz & Stegun 7.1.23) to n = 6 (truncation error < 1e-15 relative at |z| = 20);
     lower half-plane by w(z) = 2 exp(-z^2) - w(-z) (A&S 7.1.11).  Against
@@ -589,7 +588,7 @@ def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_s
     Parameters
     ----------
     k_sub : float64 (n_sub, n_bands)
-        Wavenumber 2 pi f_j / c of every sub-frequency [1/m].
+        Wavenumber 2 pi f_j / c of every sub-frequency [1/m] (> 0).
     beta_sub : complex128 (n_sub, n_bands)
         Normalised admittance 1/Z at every sub-frequency (0: hard ground).
     r1, r2, cos_incidence : float64 (n,)
@@ -606,6 +605,7 @@ def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_s
     n_sub, n_bands = k_sub.shape
     n = r1.shape[0]
     out = np.empty((n, n_bands))
+    root_k = (0.5 + 0.5j) * np.sqrt(k_sub)   # (1 + i)/2 sqrt(k): w = root_k sqrt(r2) (cos + beta)
     for i in prange(n):
         amplitude = r1[i] / r2[i]
         path_difference = max(r2[i] - r1[i], 0.0)
@@ -617,7 +617,7 @@ def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_s
                 k = k_sub[j, b]
                 beta = beta_sub[j, b]
                 denominator = cos_theta + beta
-                w = denominator * ((0.5 + 0.5j) * math.sqrt(k)) * sqrt_r2
+                w = denominator * root_k[j, b] * sqrt_r2
                 boundary = 1.0 + 1j * math.sqrt(math.pi) * w * faddeeva(w)   # F(w)
                 if beta == 0.0:
                     rp = 1.0 + 0.0j

@@ -489,19 +489,6 @@ class _ObserverHistory:
         self.n = n + 1
 
 
-def source_inputs(source: SourceState, jet: JetState, engine: EngineNoiseState | None,
-                  airframe: AirframeState | None) -> np.ndarray:
-    """Every input of the source methods in one vector (flight Mach number and ambient state,
-    the jet, the engine's and the airframe's noise states; SI): what the source table
-    depends on."""
-    values = [source.Mach, source.T_amb, source.p_amb, *(getattr(jet, f.name) for f in fields(jet))]
-    if engine is not None:
-        values += [getattr(engine, f.name) for f in fields(engine)]
-    if airframe is not None:
-        values += [getattr(airframe, f.name) for f in fields(airframe)]
-    return np.array(values, dtype=float)
-
-
 class NoiseModel:
     """Jet noise on a receiver grid and at observers, accumulated over emission steps.
 
@@ -637,7 +624,8 @@ class NoiseModel:
         (:func:`enoise.noise.sources.source_warnings`; raises where a hard limit is crossed)."""
         from .sources import source_warnings
 
-        inputs = source_inputs(source, jet, engine, airframe)
+        inputs = np.concatenate([method_inputs(n, source, jet, engine, airframe)
+                                 for n in self.params.sources])
         cached = self._warning_cache
         if (self._adaptive and cached is not None and cached[0].shape == inputs.shape
                 and np.all(np.abs(inputs - cached[0]) <= SOURCE_REUSE_RTOL * np.abs(cached[0]))):

@@ -8,8 +8,9 @@ by at most a factor exp(angle step), the body axes turn by at most the angle ste
 source's A-weighted level at 1 m by at most ``level_step`` [dB] at any emission angle, summed
 as a sweep that must stay <= 1.  The angle step is the smaller of ``sampling_angle`` and the
 step over which the directivity around the receiver's emission angle, interpolated
-linearly, errs by at most ``sampling_error`` [dB] (:func:`angle_steps`).  The steps in between are filled by linear interpolation in
-emission time of the receiver's Doppler-weighted energies (total and per source), so a level
+linearly, errs by at most ``sampling_error`` [dB] (:func:`angle_steps`).  The steps in
+between are filled by linear interpolation in emission time of the receiver's
+Doppler-weighted energies (total and per source), so a level
 that changes linearly in energy is integrated exactly, like the rectangle rule of every-step
 sampling; LA,max is the largest evaluated sample.
 

@@ -280,6 +280,7 @@ def method_inputs(name: str, source, jet, engine: EngineNoiseState | None,
     """Every state input of one source's method (SI): what its spectrum depends on besides
     the bands, the emission angle and fixed data (flight Mach number and ambient state, and
     the jet, fan, combustor, nozzle or airframe state the method reads)."""
+    _need((name,), engine, airframe)
     flight = [source.Mach, source.T_amb, source.p_amb]
     jet_state = [jet.jet_velocity, jet.jet_T_total, jet.jet_T_static, jet.jet_density,
                  jet.jet_area]

@@ -474,17 +474,17 @@ def sources_figures(res: ResultFolder, out_dir: Path) -> list[Path]:
 
 #: The figures in drawing order: (name, function of (result, output folder) -> paths).
 FIGURES = (
-    ("flight path", lambda r, o: flight_path_figure(r, o)),
-    ("trajectory", lambda r, o: trajectory_figure(r, o)),
-    ("states", lambda r, o: states_figure(r, o)),
-    ("observers", lambda r, o: observers_figure(r, o)),
+    ("flight path", flight_path_figure),
+    ("trajectory", trajectory_figure),
+    ("states", states_figure),
+    ("observers", observers_figure),
     ("LA_max map", lambda r, o: contour_map(r, "LA_max", o)),
     ("SEL map", lambda r, o: contour_map(r, "SEL", o)),
-    ("footprints", lambda r, o: footprint_maps(r, o)),
-    ("lateral profile", lambda r, o: lateral_profile(r, o)),
-    ("radial profile", lambda r, o: radial_profile(r, o)),
-    ("receiver lines", lambda r, o: receiver_line_figures(r, o)),
-    ("noise sources", lambda r, o: sources_figures(r, o)),
+    ("footprints", footprint_maps),
+    ("lateral profile", lateral_profile),
+    ("radial profile", radial_profile),
+    ("receiver lines", receiver_line_figures),
+    ("noise sources", sources_figures),
 )
 #: Figures drawn by a second process while this one draws the others (one figure per
 #: observer: the largest group; see :class:`FigureWorker`).
