@@ -298,12 +298,21 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 # the step after which one more step like the present one could take s_k above 1; between
 # two evaluations, therefore, its emission angle changes by at most angle_step_k, its distance
 # by at most a factor exp(angle_step_k) and the source level by at most level_step (up to the
-# change of the step's rates over one step).  Receivers are tested in tiles of TILE: a tile
-# whose bound with its smallest r_a, largest 1/angle_step and oldest a stays below 1 is
-# skipped as a whole; a tile with a receiver due also evaluates its receivers whose bound
-# exceeds TILE_SYNC (evaluating early is never less accurate), so that its receivers keep
-# evaluating together (measured on the take-off's complete footprint at 50 m: 16 % more
-# evaluations, 2.9 times fewer receiver bound tests, the kernel 20 % faster).  A jump (the
+# change of the step's rates over one step).  Receivers are tested in tiles of TILE.  The
+# sweep bound grows additively: from a step c after a to a later step b,
+#   s_k(b) = s_k(c) + (ln(q_k / (q_k - (S_b - S_c))) + (B_b - B_c)) / angle_step_k + (L_b - L_c)
+# with q_k = r_a - (S_c - S_a) the receiver's remaining distance at c (ln(r/(r-x)) is convex
+# in x), and the increment decreases in q_k.  A tile therefore keeps, from the last step c
+# it was looked at, the largest s_k(c), the smallest q_k and the largest 1/angle_step_k of its
+# receivers; the same sum with these is an upper bound of every receiver's bound, and a tile
+# where it stays below 1 (less a rounding margin) is skipped as a whole: exactly the receivers
+# the per-receiver test finds due are evaluated (measured on the take-off's level segment at
+# 50 m: 2.7 times fewer tiles opened than with the tile's smallest r_a, largest
+# 1/angle_step and oldest a combined).  A tile with a receiver due also evaluates its
+# receivers whose bound exceeds TILE_SYNC (evaluating early is never less accurate), so that
+# its receivers keep evaluating together (measured on the take-off's complete footprint at
+# 50 m: 16 % more evaluations, 2.9 times fewer receiver bound tests, the kernel 20 %
+# faster).  A jump (the
 # body axes or the source changing by much in one step, e.g. a re-trim) would leave the last
 # sample before it unevaluated: the receivers whose bound the jump takes above 1 are first
 # evaluated at the previous step, with its inputs (catch-up).  angle_step_k is set at each
@@ -321,6 +330,9 @@ TILE = 32
 #: evaluating together and the tile is tested as a whole, instead of being opened at every
 #: step for one of its receivers.
 TILE_SYNC = 0.5
+#: A tile is skipped when its bound is at most 1 less this margin, so that rounding in its
+#: sum (a few ulp) never skips a receiver the per-receiver test finds due.
+TILE_MARGIN = 1e-9
 
 
 @njit(cache=True, fastmath=False)
@@ -337,12 +349,48 @@ def _sweep_bound(r_a, inverse, a, path_b, turn_b, level_b, path, turn, level, v_
     return s
 
 
+@njit(cache=True, fastmath=False)
+def _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_step, step_index,
+                  clock_index, path_b, turn_b, level_b, path, turn, level, r_min, tile_s,
+                  tile_r, tile_inverse, tile_step):
+    """The tile's summary at the step ``clock_index`` (section comment): the largest sweep
+    bound (no prediction), the smallest remaining distance [m] and the largest inverse step of
+    receivers lo..hi-1; ``swept`` and ``remaining`` hold, for the receivers not evaluated at
+    ``step_index``, their values computed in this step; tile_step -1 while a receiver has not
+    been evaluated."""
+    s_hi = 0.0
+    q_lo = np.inf
+    inv_hi = 0.0
+    for k in range(lo, hi):
+        a = last_step[k]
+        if a < 0:
+            tile_step[tile] = -1
+            return
+        if a == clock_index:
+            s_k = 0.0
+            q_k = r_eval[k]
+        elif a == step_index:   # evaluated at the step before the clock (a catch-up)
+            s_k = _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b, level_b, path,
+                               turn, level, 0.0, 0.0, 0.0, r_min, False)
+            q_k = r_eval[k] - (path_b - path[a])
+        else:
+            s_k = swept[k - lo]
+            q_k = remaining[k - lo]
+        s_hi = max(s_hi, s_k)
+        q_lo = min(q_lo, q_k)
+        inv_hi = max(inv_hi, inverse_step[k])
+    tile_s[tile] = s_hi
+    tile_r[tile] = q_lo
+    tile_inverse[tile] = inv_hi
+    tile_step[tile] = clock_index
+
+
 @njit(cache=True, parallel=True, nogil=True, fastmath=False)
 def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent,
                   n_sources, t, dt, inv_c, floor, total_acc, phase_acc, skipped_phase_acc,
                   source_acc, near, la_out, step_index, clock_index, prefix_dt, prefix_tdt,
                   step_time, path, turn, level, last_step, last_g, r_eval, inverse_step,
-                  inverse_step_table, tile_r, tile_inverse, tile_step, v_dt, beta,
+                  inverse_step_table, tile_s, tile_r, tile_inverse, tile_step, v_dt, beta,
                   level_sweep, force, catch_up):
     """One emission step with adaptive receiver sampling (section comment above).
 
@@ -375,9 +423,10 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
         ``inverse_step_table`` at its emission angle; updated.
     inverse_step_table : float64 (n_theta,)
         1 / angle_step [1/rad] at the table's emission-angle nodes.
-    tile_r, tile_inverse, tile_step : float64, float64, int64 (ceil(n / TILE),)
-        Per tile the smallest r_eval, the largest inverse_step and the oldest last_step
-        (-1: not evaluated); updated.
+    tile_s, tile_r, tile_inverse, tile_step : float64, float64, float64, int64 (ceil(n / TILE),)
+        Per tile, at the step tile_step it was last looked at (-1: a receiver not evaluated
+        yet), the largest sweep bound, the smallest remaining distance [m] and the largest
+        inverse_step of its receivers (section comment); updated.
     v_dt, beta, level_sweep : float
         This step's V dt [m], turn of the body axes [rad] and source-level change /
         level_step [-] (the prediction of the next step).
@@ -412,14 +461,17 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     for c in prange(n_chunks):
         es = np.empty(n_sources, dtype=np.float64)
         bound = np.empty(TILE)
+        swept = np.empty(TILE)
+        remaining = np.empty(TILE)
         la_hi = floor_db
         dop_lo = 1.0
         count = 0.0
         for tile in range(c * tiles_per_chunk, min((c + 1) * tiles_per_chunk, n_tiles)):
             if not force and tile_step[tile] >= 0:
-                if _sweep_bound(tile_r[tile], tile_inverse[tile], tile_step[tile], path_b,
-                                turn_b, level_b, path, turn, level, v_dt, beta, level_sweep,
-                                r_min, predict) <= 1.0:
+                if tile_s[tile] + _sweep_bound(
+                        tile_r[tile], tile_inverse[tile], tile_step[tile], path_b, turn_b,
+                        level_b, path, turn, level, v_dt, beta, level_sweep, r_min,
+                        predict) <= 1.0 - TILE_MARGIN:
                     continue
             lo = tile * TILE
             hi = min(lo + TILE, n)
@@ -431,11 +483,20 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 elif force or a < 0:
                     bound[k - lo] = 2.0
                 else:
-                    bound[k - lo] = _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b,
+                    swept[k - lo] = _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b,
                                                  level_b, path, turn, level, v_dt, beta,
-                                                 level_sweep, r_min, predict)
+                                                 level_sweep, r_min, False)
+                    remaining[k - lo] = r_eval[k] - (path_b - path[a])
+                    bound[k - lo] = swept[k - lo]
+                    if predict and remaining[k - lo] > r_min:
+                        bound[k - lo] += ((v_dt / remaining[k - lo] + beta) * inverse_step[k]
+                                          + level_sweep)
                 due = due or bound[k - lo] > 1.0
             if not due:
+                _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval,
+                              inverse_step, step_index, clock_index, path_b, turn_b, level_b,
+                              path, turn, level, r_min, tile_s, tile_r, tile_inverse,
+                              tile_step)
                 continue
             for k in range(lo, hi):   # a due receiver is past TILE_SYNC: one at least
                 if bound[k - lo] <= TILE_SYNC:
@@ -486,16 +547,9 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 la_hi, dop_lo = _record(k, la, doppler, is_near, near, store, la_out, la_hi,
                                         dop_lo)
                 count += 1.0
-            r_lo = r_eval[lo]
-            inv_hi = inverse_step[lo]
-            a_lo = last_step[lo]
-            for k in range(lo + 1, hi):
-                r_lo = min(r_lo, r_eval[k])
-                inv_hi = max(inv_hi, inverse_step[k])
-                a_lo = min(a_lo, last_step[k])
-            tile_r[tile] = r_lo
-            tile_inverse[tile] = inv_hi
-            tile_step[tile] = a_lo
+            _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_step,
+                          step_index, clock_index, path_b, turn_b, level_b, path, turn, level,
+                          r_min, tile_s, tile_r, tile_inverse, tile_step)
         stats[c, 0] = la_hi
         stats[c, 1] = dop_lo
         stats[c, 2] = count

@@ -1053,7 +1053,8 @@ class NoiseModel:
                               sched.steps - 1, sched.prefix_dt, sched.prefix_tdt,
                               sched.step_time, sched.path, sched.turn, sched.level,
                               sched.last_step, sched.last_g, sched.r_eval, sched.inverse_step,
-                              sweep[3], sched.tile_r, sched.tile_inverse, sched.tile_step,
+                              sweep[3], sched.tile_s, sched.tile_r, sched.tile_inverse,
+                              sched.tile_step,
                               sweep[0], sweep[1], sweep[2], bool(force), bool(catch_up))
 
     def finish(self) -> None:

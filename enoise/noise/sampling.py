@@ -157,6 +157,7 @@ class ReceiverSchedule:
         self.r_eval = np.zeros(n)
         self.inverse_step = np.zeros(n)
         n_tiles = (n + TILE - 1) // TILE
+        self.tile_s = np.zeros(n_tiles)
         self.tile_r = np.zeros(n_tiles)
         self.tile_inverse = np.zeros(n_tiles)
         self.tile_step = np.full(n_tiles, -1, dtype=np.int64)

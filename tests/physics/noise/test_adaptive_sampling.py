@@ -115,6 +115,60 @@ def test_evaluation_intervals_respect_the_angle_bound():
     assert m.grid_evaluations < 0.35 * 400 * gx.size
 
 
+def _receiver_bounds(sched, clock: int, r_min: float) -> np.ndarray:
+    """Each receiver's sweep bound at step ``clock`` without prediction (the section comment
+    "Adaptive receiver sampling" of enoise.noise.compiled), from the schedule's state."""
+    a = sched.last_step
+    remaining = sched.r_eval - (sched.path[clock] - sched.path[a])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = ((np.log(sched.r_eval / remaining) + sched.turn[clock] - sched.turn[a])
+             * sched.inverse_step + sched.level[clock] - sched.level[a])
+    return np.where(remaining > r_min, s, 2.0)
+
+
+def test_tile_summary_bounds_every_receiver_of_the_tile():
+    """The take-off's first 120 s (ground roll to level flight, the re-trim's jump included)
+    on a 500 m grid: after every step, each tile's summary bound (largest bound, smallest
+    remaining distance, largest 1/angle step at its reference step, grown to the present
+    step) is at least the bound of each of its receivers, to 1e-12: a skipped tile holds no
+    receiver the per-receiver test would evaluate.  Reference: the additive form of the sweep
+    bound (ln(r / (r - x)) increasing and convex in x, decreasing in r)."""
+    from enoise.noise.compiled import TILE
+    from enoise.noise.kernel import R_MIN
+    from . import takeoff_track
+
+    grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 500.0, height=1.2)
+    m = NoiseModel(NoiseParameters(grid=grid, observers=OBSERVERS))
+    track = takeoff_track.load_track()
+    t = track["time"]
+    checked = 0
+    worst = -np.inf
+    for i in range(2, t.size, 2):
+        if t[i] > 120.0 + 1e-9:
+            break
+        source, jet, engine, airframe, phase, final = takeoff_track.states_at(track, i)
+        m.step(float(t[i]), float(t[i] - t[i - 2]), source, jet, phase, final, engine, airframe)
+        m.wait()
+        sched = m._schedules["grid"]
+        clock = sched.steps - 1
+        own = _receiver_bounds(sched, clock, R_MIN)
+        n = own.size
+        pad = (-n) % TILE
+        own_tiles = np.pad(own, (0, pad), constant_values=-np.inf).reshape(-1, TILE).max(axis=1)
+        ready = sched.tile_step >= 0
+        c = sched.tile_step[ready]
+        q = sched.tile_r[ready] - (sched.path[clock] - sched.path[c])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tile = (sched.tile_s[ready] + (np.log(sched.tile_r[ready] / q) + sched.turn[clock]
+                                           - sched.turn[c]) * sched.tile_inverse[ready]
+                    + sched.level[clock] - sched.level[c])
+        tile = np.where(q > R_MIN, tile, np.inf)
+        worst = max(worst, float(np.max(own_tiles[ready] - tile)))
+        checked += int(np.count_nonzero(ready))
+    assert checked > 50000
+    assert worst <= 1e-12
+
+
 def test_angle_steps_of_a_parabolic_peak():
     """angle_steps on L = -a theta^2 (a = 1000 dB/rad^2): h = sqrt(8 e / (2 a)) exactly
     (the linear-interpolation remainder, Burden & Faires theorem 3.3), clipped at the largest
