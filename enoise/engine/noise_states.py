@@ -72,8 +72,10 @@ def fan_face_axial_mach(W, Tt, Pt, area, gamma=GAMMA, R=R_AIR) -> float:
         raise ModelRangeError(f"noise states: fan-face flow function {target:.4g} at or above "
                               f"choking ({q(1.0):.4g}): no subsonic axial Mach number")
     lo, hi = 0.0, 1.0
-    for _ in range(80):
+    for _ in range(80):   # bisection to adjacent doubles (about 54 halvings), then no change
         mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
         lo, hi = (mid, hi) if q(mid) < target else (lo, mid)
     return 0.5 * (lo + hi)
 
@@ -88,6 +90,13 @@ def _tip_machs(W, Tt, Pt, n1_rpm, geometry):
     return math.hypot(m_t, m_ax), m_t
 
 
+@lru_cache(maxsize=8)
+def _design_tip_relative_mach(W2: float, n1_design_rpm: float) -> float:
+    """Relative tip Mach number at the design point (SLS, design airflow W2 [kg/s] and speed
+    [rpm]): the same for every operating point of a design, so computed once."""
+    return _tip_machs(W2, T_SLS, P_SLS, n1_design_rpm, fan_geometry())[0]
+
+
 def fan_state(output, design: DesignPoint) -> FanState:
     """Heidmann :class:`FanState` of an F100 operating point (one equivalent stage).
 
@@ -100,7 +109,7 @@ def fan_state(output, design: DesignPoint) -> FanState:
     geo = fan_geometry()
     rpm = output.N1 / 100.0 * design.p.N1_design_rpm
     mtr, mt = _tip_machs(st["W2"], st["Tt2"], st["Pt2"], rpm, geo)
-    mtr_d, _ = _tip_machs(design.state["W2"], T_SLS, P_SLS, design.p.N1_design_rpm, geo)
+    mtr_d = _design_tip_relative_mach(float(design.state["W2"]), float(design.p.N1_design_rpm))
     return FanState(mass_flow=st["W2"], temperature_rise=(st["Tt13"] - st["Tt2"]) / geo["fan_stages"],
                     shaft_frequency=rpm / 60.0, tip_relative_mach=mtr, tip_tangential_mach=mt,
                     design_tip_relative_mach=mtr_d, blade_count=int(geo["blade_count"]),
