@@ -299,20 +299,19 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 # two evaluations, therefore, its emission angle changes by at most angle_step_k, its distance
 # by at most a factor exp(angle_step_k) and the source level by at most level_step (up to the
 # change of the step's rates over one step).  Receivers are tested in tiles of TILE.  The
-# sweep bound grows additively: from a step c after a to a later step b,
+# sweep bound grows additively (the logarithms add exactly): from a step c after a to b,
 #   s_k(b) = s_k(c) + (ln(q_k / (q_k - (S_b - S_c))) + (B_b - B_c)) / angle_step_k + (L_b - L_c)
-# with q_k = r_a - (S_c - S_a) the receiver's remaining distance at c (ln(r/(r-x)) is convex
-# in x), and the increment decreases in q_k.  A tile therefore keeps, from the last step c
-# it was looked at, the largest s_k(c), the smallest q_k and the largest 1/angle_step_k of its
-# receivers; the same sum with these is an upper bound of every receiver's bound, and a tile
-# where it stays below 1 (less a rounding margin) is skipped as a whole: exactly the receivers
-# the per-receiver test finds due are evaluated (measured on the take-off's level segment at
-# 50 m: 2.7 times fewer tiles opened than with the tile's smallest r_a, largest
-# 1/angle_step and oldest a combined).  A tile with a receiver due also evaluates its
-# receivers whose bound exceeds TILE_SYNC (evaluating early is never less accurate), so that
-# its receivers keep evaluating together (measured on the take-off's complete footprint at
-# 50 m: 16 % more evaluations, 2.9 times fewer receiver bound tests, the kernel 20 %
-# faster).  A jump (the
+# with q_k = r_a - (S_c - S_a) the receiver's remaining distance at c; the increment
+# decreases in q_k.  A tile therefore keeps, from the last step c it was looked at, the
+# largest s_k(c), the smallest q_k and the largest 1/angle_step_k of its receivers; the same
+# sum with these bounds every receiver's bound, and a tile where it stays below 1 (less a
+# rounding margin) is skipped as a whole: exactly the receivers the per-receiver test finds
+# due are evaluated (measured on the take-off's level segment at 50 m: 2.0 times fewer tiles
+# opened than with the tile's smallest r_a, largest 1/angle_step and oldest a combined).  A
+# tile with a receiver due also evaluates its receivers whose bound exceeds TILE_SYNC
+# (evaluating early is never less accurate), so that its receivers keep evaluating together
+# (measured on the take-off's complete footprint at 50 m: 16 % more evaluations, 2.9 times
+# fewer receiver bound tests, the kernel 20 % faster).  A jump (the
 # body axes or the source changing by much in one step, e.g. a re-trim) would leave the last
 # sample before it unevaluated: the receivers whose bound the jump takes above 1 are first
 # evaluated at the previous step, with its inputs (catch-up).  angle_step_k is set at each
