@@ -334,18 +334,30 @@ TILE_SYNC = 0.5
 TILE_MARGIN = 1e-9
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _remaining(r_a, a, path_b, path):
+    """Distance [m] left at the clock's step of a receiver (or tile) at r_a at step a after
+    the source flew the path since: r_a - (S_b - S_a) (section comment)."""
+    return r_a - (path_b - path[a])
+
+
 @njit(cache=True, fastmath=False)
-def _sweep_bound(r_a, inverse, a, path_b, turn_b, level_b, path, turn, level, v_dt, beta,
-                 level_sweep, r_min, predict):
+def _sweep_bound(r_a, remaining, inverse, a, turn_b, level_b, turn, level, r_min):
     """The sweep bound s of the section comment for a receiver (or tile) last evaluated at
-    step a at distance r_a, plus one more step like the present one when ``predict``."""
-    remaining = r_a - (path_b - path[a])
+    step a at distance r_a, ``remaining`` from :func:`_remaining` (2 where it is within
+    r_min: due at once)."""
     if remaining <= r_min:
         return 2.0
-    s = (math.log(r_a / remaining) + (turn_b - turn[a])) * inverse + (level_b - level[a])
-    if predict:
-        s += (v_dt / remaining + beta) * inverse + level_sweep
-    return s
+    return (math.log(r_a / remaining) + (turn_b - turn[a])) * inverse + (level_b - level[a])
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _next_step_sweep(remaining, inverse, v_dt, beta, level_sweep, r_min):
+    """What one more step like the present one adds to the sweep bound at ``remaining``
+    (0 within r_min, where the bound is 2 already)."""
+    if remaining <= r_min:
+        return 0.0
+    return (v_dt / remaining + beta) * inverse + level_sweep
 
 
 @njit(cache=True, fastmath=False)
@@ -369,9 +381,9 @@ def _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_ste
             s_k = 0.0
             q_k = r_eval[k]
         elif a == step_index:   # evaluated at the step before the clock (a catch-up)
-            s_k = _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b, level_b, path,
-                               turn, level, 0.0, 0.0, 0.0, r_min, False)
-            q_k = r_eval[k] - (path_b - path[a])
+            q_k = _remaining(r_eval[k], a, path_b, path)
+            s_k = _sweep_bound(r_eval[k], q_k, inverse_step[k], a, turn_b, level_b, turn,
+                               level, r_min)
         else:
             s_k = swept[k - lo]
             q_k = remaining[k - lo]
@@ -467,10 +479,13 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
         count = 0.0
         for tile in range(c * tiles_per_chunk, min((c + 1) * tiles_per_chunk, n_tiles)):
             if not force and tile_step[tile] >= 0:
-                if tile_s[tile] + _sweep_bound(
-                        tile_r[tile], tile_inverse[tile], tile_step[tile], path_b, turn_b,
-                        level_b, path, turn, level, v_dt, beta, level_sweep, r_min,
-                        predict) <= 1.0 - TILE_MARGIN:
+                q = _remaining(tile_r[tile], tile_step[tile], path_b, path)
+                s_tile = _sweep_bound(tile_r[tile], q, tile_inverse[tile], tile_step[tile],
+                                      turn_b, level_b, turn, level, r_min)
+                if predict:
+                    s_tile += _next_step_sweep(q, tile_inverse[tile], v_dt, beta,
+                                               level_sweep, r_min)
+                if tile_s[tile] + s_tile <= 1.0 - TILE_MARGIN:
                     continue
             lo = tile * TILE
             hi = min(lo + TILE, n)
@@ -482,14 +497,13 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 elif force or a < 0:
                     bound[k - lo] = 2.0
                 else:
-                    swept[k - lo] = _sweep_bound(r_eval[k], inverse_step[k], a, path_b, turn_b,
-                                                 level_b, path, turn, level, v_dt, beta,
-                                                 level_sweep, r_min, False)
-                    remaining[k - lo] = r_eval[k] - (path_b - path[a])
+                    remaining[k - lo] = _remaining(r_eval[k], a, path_b, path)
+                    swept[k - lo] = _sweep_bound(r_eval[k], remaining[k - lo], inverse_step[k],
+                                                 a, turn_b, level_b, turn, level, r_min)
                     bound[k - lo] = swept[k - lo]
-                    if predict and remaining[k - lo] > r_min:
-                        bound[k - lo] += ((v_dt / remaining[k - lo] + beta) * inverse_step[k]
-                                          + level_sweep)
+                    if predict:
+                        bound[k - lo] += _next_step_sweep(remaining[k - lo], inverse_step[k],
+                                                          v_dt, beta, level_sweep, r_min)
                 due = due or bound[k - lo] > 1.0
             if not due:
                 _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval,

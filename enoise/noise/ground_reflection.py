@@ -228,6 +228,14 @@ def _check_ground_effect_arguments(f_band, r1, r2, c, n_sub) -> int:
     return n_sub
 
 
+def half_relative_slice_width(n_sub: int) -> float:
+    """Half the relative width Delta f_j / (2 f_j) of one of n_sub slices of equal log width
+    of a third-octave band: (10^(1/(20 n_sub)) - 10^(-1/(20 n_sub))) / 2 [-] (the slice
+    average of :func:`ground_effect_factor`)."""
+    half_slice = 10.0 ** (1.0 / (20.0 * n_sub))
+    return 0.5 * (half_slice - 1.0 / half_slice)
+
+
 def ground_effect_factor(
     f_band,
     r1,
@@ -292,8 +300,7 @@ def ground_effect_factor(
     n_sub = _check_ground_effect_arguments(f_band, r1, r2, c, n_sub)
     cos_theta = _check_cos(cos_theta_incidence)
     ratio_sub = bands.sub_band_frequencies(1.0, n_sub)
-    half_slice = 10.0 ** (1.0 / (20.0 * n_sub))
-    half_relative_slice_width = 0.5 * (half_slice - 1.0 / half_slice)
+    half_width = half_relative_slice_width(n_sub)
     beta_band = None if callable(Z) else _admittance(Z)
     amplitude = r1 / r2
     path_difference = np.maximum(r2 - r1, 0.0)
@@ -327,7 +334,7 @@ def ground_effect_factor(
     cross *= a
     if phase_average:
         # coherence over the slice: sinc(half-width phase), sin(x)/x
-        x = phase * half_relative_slice_width
+        x = phase * half_width
         coherence = np.sin(x)
         np.divide(coherence, x, out=coherence, where=x > 1e-8)
         coherence[x <= 1e-8] = 1.0
@@ -364,7 +371,7 @@ def ground_effect_factor_points(f_band, r1, r2, cos_theta_incidence, Z: Impedanc
     -------
     ndarray float64 (n, n_bands)
         Equal to ``ground_effect_factor(f_band[None, :], r1[:, None], r2[:, None],
-        cos[:, None], Z, c, n_sub, phase_average)`` to 1e-12 relative
+        cos[:, None], Z, c, n_sub, phase_average)`` to 1e-11 relative
         (tests/physics/noise/test_ground_compiled.py).
     """
     from .compiled import ground_effect_points
@@ -380,9 +387,8 @@ def ground_effect_factor_points(f_band, r1, r2, cos_theta_incidence, Z: Impedanc
     f_sub = f_band[None, :] * bands.sub_band_frequencies(1.0, n_sub)[:, None]   # (n_sub, n_bands)
     beta = _admittance(Z(f_sub)) if callable(Z) else _admittance(Z)
     beta = np.ascontiguousarray(np.broadcast_to(beta, f_sub.shape), dtype=complex)
-    half_slice = 10.0 ** (1.0 / (20.0 * n_sub))
     return ground_effect_points(2.0 * np.pi / c * f_sub, beta, r1, r2, cos_theta,
-                                0.5 * (half_slice - 1.0 / half_slice), bool(phase_average))
+                                half_relative_slice_width(n_sub), bool(phase_average))
 
 
 def exact_reflected_field(f, source_height, receiver_height, horizontal_distance, Z, c, n_per_segment: int = 32):
