@@ -646,11 +646,70 @@ def faddeeva(z):
     return 2.0 * np.exp(-z * z) - v
 
 
+#: Points from which :func:`ground_effect_points` runs on numba's threads: fewer (the
+#: observers, at most 8) are summed on the calling thread, which then never starts a parallel
+#: region beside the kernel's (any threading layer; measured on 4 observers in the take-off:
+#: 0.48-0.52 ms serial, 0.68 ms parallel per call).
+GROUND_PARALLEL_POINTS = 64
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _ground_effect_point(i, k_sub, beta_sub, root_k, r1, r2, cos_incidence,
+                         half_relative_slice_width, phase_average, out):
+    """Row i of :func:`ground_effect_points` (its formulas)."""
+    n_sub, n_bands = k_sub.shape
+    amplitude = r1[i] / r2[i]
+    path_difference = max(r2[i] - r1[i], 0.0)
+    sqrt_r2 = math.sqrt(r2[i])
+    cos_theta = cos_incidence[i]
+    for b in range(n_bands):
+        total = 0.0
+        for j in range(n_sub):
+            k = k_sub[j, b]
+            beta = beta_sub[j, b]
+            denominator = cos_theta + beta
+            w = denominator * root_k[j, b] * sqrt_r2
+            boundary = 1.0 + 1j * math.sqrt(math.pi) * w * faddeeva(w)   # F(w)
+            if beta == 0.0:
+                rp = 1.0 + 0.0j
+            else:
+                rp = (cos_theta - beta) / denominator
+            a = (boundary + rp * (1.0 - boundary)) * amplitude           # Q r1 / r2
+            phase = k * path_difference
+            cross = a * complex(math.cos(phase), math.sin(phase))
+            if phase_average:
+                x = phase * half_relative_slice_width
+                coherence = math.sin(x) / x if x > 1e-8 else 1.0
+                term = a.real * a.real + a.imag * a.imag + 1.0 + 2.0 * cross.real * coherence
+            else:
+                cross += 1.0
+                term = cross.real * cross.real + cross.imag * cross.imag
+            total += term
+        out[i, b] = total / n_sub
+
+
 @njit(cache=True, parallel=True, nogil=True, fastmath=False)
+def _ground_effect_parallel(k_sub, beta_sub, root_k, r1, r2, cos_incidence,
+                            half_relative_slice_width, phase_average, out):
+    for i in prange(r1.shape[0]):
+        _ground_effect_point(i, k_sub, beta_sub, root_k, r1, r2, cos_incidence,
+                             half_relative_slice_width, phase_average, out)
+
+
+@njit(cache=True, nogil=True, fastmath=False)
+def _ground_effect_serial(k_sub, beta_sub, root_k, r1, r2, cos_incidence,
+                          half_relative_slice_width, phase_average, out):
+    for i in range(r1.shape[0]):
+        _ground_effect_point(i, k_sub, beta_sub, root_k, r1, r2, cos_incidence,
+                             half_relative_slice_width, phase_average, out)
+
+
 def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_slice_width,
                          phase_average):
     """Ground-effect factor G [-] of points x bands, the sub-frequencies summed in order
-    (enoise.noise.ground_reflection.ground_effect_factor, same formulas).
+    (enoise.noise.ground_reflection.ground_effect_factor, same formulas); on numba's threads
+    from GROUND_PARALLEL_POINTS points, on the calling thread below (the same result to the
+    bit: every row depends on its point alone).
 
     Parameters
     ----------
@@ -669,37 +728,10 @@ def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_s
     -------
     float64 (n, n_bands)
     """
-    n_sub, n_bands = k_sub.shape
-    n = r1.shape[0]
-    out = np.empty((n, n_bands))
+    out = np.empty((r1.shape[0], k_sub.shape[1]))
     root_k = (0.5 + 0.5j) * np.sqrt(k_sub)   # (1 + i)/2 sqrt(k): w = root_k sqrt(r2) (cos + beta)
-    for i in prange(n):
-        amplitude = r1[i] / r2[i]
-        path_difference = max(r2[i] - r1[i], 0.0)
-        sqrt_r2 = math.sqrt(r2[i])
-        cos_theta = cos_incidence[i]
-        for b in range(n_bands):
-            total = 0.0
-            for j in range(n_sub):
-                k = k_sub[j, b]
-                beta = beta_sub[j, b]
-                denominator = cos_theta + beta
-                w = denominator * root_k[j, b] * sqrt_r2
-                boundary = 1.0 + 1j * math.sqrt(math.pi) * w * faddeeva(w)   # F(w)
-                if beta == 0.0:
-                    rp = 1.0 + 0.0j
-                else:
-                    rp = (cos_theta - beta) / denominator
-                a = (boundary + rp * (1.0 - boundary)) * amplitude           # Q r1 / r2
-                phase = k * path_difference
-                cross = a * complex(math.cos(phase), math.sin(phase))
-                if phase_average:
-                    x = phase * half_relative_slice_width
-                    coherence = math.sin(x) / x if x > 1e-8 else 1.0
-                    term = a.real * a.real + a.imag * a.imag + 1.0 + 2.0 * cross.real * coherence
-                else:
-                    cross += 1.0
-                    term = cross.real * cross.real + cross.imag * cross.imag
-                total += term
-            out[i, b] = total / n_sub
+    driver = (_ground_effect_parallel if r1.shape[0] >= GROUND_PARALLEL_POINTS
+              else _ground_effect_serial)
+    driver(k_sub, beta_sub, root_k, r1, r2, cos_incidence, float(half_relative_slice_width),
+           bool(phase_average), out)
     return out

@@ -768,7 +768,6 @@ class NoiseModel:
         """One emission step of the sources ``names`` given as kernel terms; ``inputs`` the
         inputs of each source's method (:func:`enoise.noise.sources.method_inputs`) or
         None."""
-        self.wait()   # the previous step's kernel calls
         phase = int(phase)
         if not (np.isfinite(t) and np.isfinite(dt) and dt > 0.0):
             raise ModelRangeError(f"emission step t = {t} s, dt = {dt} s: need finite t, dt > 0")
@@ -807,7 +806,9 @@ class NoiseModel:
                                   terms, n_s, self.propagation,
                                   far_field_distance=p.far_field_distance)
               if p.observers.count else None)
-        # everything evaluated without error: now update the accumulators
+        # the previous step's kernel calls (Concurrency, below) ran beside the source table and
+        # the observers; everything evaluated without error: now update the accumulators
+        self.wait()
         self._start_sources(names)
         c = self.sound_speed
         phase_grid, phase_obs, phase_line = self._phase_accumulators(phase)
@@ -963,12 +964,15 @@ class NoiseModel:
 
     # Concurrency.  With adaptive receiver sampling the kernel's part of a step (_adaptive_job:
     # the propagation and term tables, compiled.adaptive_step, compiled without the GIL) runs
-    # on one second thread while this thread goes on with the observers and the
-    # co-simulation with the flight and engine steps; the next step, the completion test,
-    # result(), finish(), wait(), pickling and the public grid properties join it first.  It
-    # reads and writes only the tables' caches, the grid and line accumulators and schedules,
-    # which nothing else touches in between, so results are those of running it in place, to
-    # the bit.
+    # on one second thread while this thread goes on with the observers, the co-simulation
+    # with the flight and engine steps and the next step's source table and observer levels;
+    # the next step joins it before it touches an accumulator or a schedule, and the
+    # completion test, result(), finish(), wait(), pickling and the public grid properties
+    # join it first.  It reads and writes only the tables' caches, the grid and line
+    # accumulators, the phase accumulators of steps already begun and the schedules, which
+    # nothing else touches in between, so results are those of running it in place, to the
+    # bit.  This thread's own compiled calls there (the observers' ground effect, a few points)
+    # stay on it (compiled.GROUND_PARALLEL_POINTS): no two parallel regions at once.
 
     def _submit(self, job, step_index: int) -> None:
         from concurrent.futures import ThreadPoolExecutor

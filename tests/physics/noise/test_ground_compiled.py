@@ -65,3 +65,20 @@ def test_ground_effect_points_match_the_numpy_reference(source_height, phase_ave
                                      phase_average=phase_average)
     assert compiled.shape == (256, f.size)
     np.testing.assert_allclose(compiled, reference, rtol=1e-11, atol=1e-14)
+
+
+def test_few_points_summed_on_the_calling_thread_equal_the_parallel_rows_to_the_bit():
+    """Below GROUND_PARALLEL_POINTS the rows are summed serially (the observers); each row
+    depends on its point alone, so any split of the points gives the same rows (exact)."""
+    from enoise.noise.compiled import GROUND_PARALLEL_POINTS
+
+    f = bands.third_octave_bands(50.0, 10000.0)[1]
+    r1, r2, cos_inc = _geometry(150.0)
+    z = lambda f_sub: normalized_impedance(f_sub, 200e3)  # noqa: E731
+    together = ground_effect_factor_points(f, r1, r2, cos_inc, z, 340.3, n_sub=8)
+    n = GROUND_PARALLEL_POINTS - 1
+    assert r1.size > GROUND_PARALLEL_POINTS
+    for lo in range(0, r1.size, n):
+        part = ground_effect_factor_points(f, r1[lo:lo + n], r2[lo:lo + n], cos_inc[lo:lo + n],
+                                           z, 340.3, n_sub=8)
+        np.testing.assert_array_equal(part, together[lo:lo + n])
