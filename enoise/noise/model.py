@@ -88,6 +88,10 @@ FAR_FIELD_DISTANCE_MAX = 1000.0
 #: A step whose common sweep increment (body-axes turn and source-level change) exceeds this
 #: is a jump: receivers are first caught up at the previous step (compiled.adaptive_step).
 JUMP_SWEEP = 0.25
+#: Steps whose adaptive kernel calls may be queued or running at once on the kernel thread
+#: (Concurrency, in NoiseModel): with two, the kernel goes on with a step while this thread
+#: prepares the next one even when the step before took it longer.
+KERNEL_QUEUE = 2
 #: Receivers that failed the last footprint-completion test and are tested first in the next.
 COMPLETION_WITNESSES = 256
 #: Receiver sampling modes (NoiseParameters.receiver_sampling).
@@ -545,7 +549,8 @@ class NoiseModel:
         # the adaptive kernel's calls of a step run on a second thread while the co-simulation
         # goes on (comment "Concurrency" below); joined before anything reads their arrays
         self._kernel_thread = None
-        self._pending = None
+        self._pending: list = []
+        self._kernel_failure = None
         self._source_cache: dict = {}
         self._source_table_kept = None
         self._term_cache = None
@@ -806,9 +811,9 @@ class NoiseModel:
                                   terms, n_s, self.propagation,
                                   far_field_distance=p.far_field_distance)
               if p.observers.count else None)
-        # the previous step's kernel calls (Concurrency, below) ran beside the source table and
-        # the observers; everything evaluated without error: now update the accumulators
-        self.wait()
+        # the kernel calls of the steps before (Concurrency, below) ran beside the source table
+        # and the observers; everything evaluated without error: now update the accumulators
+        self._join(KERNEL_QUEUE - 1)
         self._start_sources(names)
         c = self.sound_speed
         phase_grid, phase_obs, phase_line = self._phase_accumulators(phase)
@@ -904,9 +909,11 @@ class NoiseModel:
             sweep = self._adaptive_step_data(t, dt, phase, source, terms_power)
             force = keep_levels or sweep[4]
             self._count_steps(phase_grid, phase_line, lines)
+            clock = {which: sched.steps - 1 for which, sched in self._schedules.items()}
             job = functools.partial(self._adaptive_job, fused, t, dt, phase, phase_grid,
-                                    phase_line, la_grid, sweep, force)
+                                    phase_line, la_grid, sweep, force, clock)
             if keep_levels or not self._grid_x.size:
+                self.wait()
                 stats = job()   # the step's levels are kept now
             else:
                 self._submit(job, len(self._LA_step_max))
@@ -934,10 +941,12 @@ class NoiseModel:
             phase_line.steps += 1
 
     def _adaptive_job(self, make_inputs, t, dt, phase, phase_grid, phase_line, la_grid, sweep,
-                      force):
+                      force, clock):
         """The kernel's part of an adaptive step (on the kernel thread, Concurrency below):
         the step's compiled inputs (``make_inputs()``, :meth:`_compiled_inputs`), the catch-up
-        of a jump, the grid and the receiver lines; returns the grid call's stats."""
+        of a jump, the grid and the receiver lines; returns the grid call's stats.  ``clock``:
+        the step's index in each schedule ("grid", "line"), taken when it was recorded (later
+        steps may be recorded before the job runs)."""
         fused = make_inputs()[0]
         lines = bool(self.params.receiver_lines)
         previous = self._last_inputs
@@ -950,15 +959,18 @@ class NoiseModel:
             catch = (*sweep[:4], False, p_phase)
             calls.append(self._adaptive_call("grid", p_fused, p_t, p_dt, acc[0], np.empty(0),
                                              catch, False, catch_up=True,
-                                             step_index=self._schedules["grid"].steps - 2))
+                                             step_index=clock["grid"] - 1,
+                                             clock_index=clock["grid"]))
             if lines:
                 calls.append(self._adaptive_call("line", p_fused, p_t, p_dt, acc[2],
                                                  np.empty(0), catch, False, catch_up=True,
-                                                 step_index=self._schedules["line"].steps - 2))
-        calls.append(self._adaptive_call("grid", fused, t, dt, phase_grid, la_grid, sweep, force))
+                                                 step_index=clock["line"] - 1,
+                                                 clock_index=clock["line"]))
+        calls.append(self._adaptive_call("grid", fused, t, dt, phase_grid, la_grid, sweep, force,
+                                         clock_index=clock["grid"]))
         if lines:
             calls.append(self._adaptive_call("line", fused, t, dt, phase_line, np.empty(0),
-                                             sweep, force))
+                                             sweep, force, clock_index=clock["line"]))
         self._last_inputs = (fused, float(t), float(dt), phase)
         return self._run_calls(calls)
 
@@ -979,22 +991,42 @@ class NoiseModel:
 
         if self._kernel_thread is None:
             self._kernel_thread = ThreadPoolExecutor(1, thread_name_prefix="enoise-noise-kernel")
-        self._pending = (self._kernel_thread.submit(job), step_index)
+        self._pending.append((self._kernel_thread.submit(self._run_job, job), step_index))
+
+    def _run_job(self, job):
+        """``job()`` on the kernel thread, unless an earlier step's calls failed (the steps
+        after a failure are not accumulated)."""
+        if self._kernel_failure is not None:
+            raise ModelRangeError("noise kernel: not run after the failure of an earlier step's "
+                                  f"calls ({self._kernel_failure})")
+        try:
+            return job()
+        except BaseException as exc:
+            self._kernel_failure = exc
+            raise
+
+    def _join(self, keep: int) -> None:
+        """Join the oldest steps' compiled calls until at most ``keep`` are still queued or
+        running (Concurrency, above)."""
+        while len(self._pending) > keep:
+            future, step_index = self._pending.pop(0)
+            try:
+                stats = future.result()   # raises what the calls raised
+            except BaseException:
+                self._pending = []   # later steps' calls are not run (_run_job)
+                raise
+            self._LA_step_max[step_index] = float(stats[0])
 
     def wait(self) -> None:
         """Join the compiled calls still running (Concurrency, above): afterwards every grid
         and line array, the step maxima and ``grid_evaluations`` are up to date."""
-        if self._pending is None:
-            return
-        future, step_index = self._pending
-        self._pending = None
-        stats = future.result()   # raises what the calls raised
-        self._LA_step_max[step_index] = float(stats[0])
+        self._join(0)
 
     def __getstate__(self):
         self.wait()
         state = self.__dict__.copy()
         state["_kernel_thread"] = None   # a thread is not copied; a copy starts its own
+        state["_pending"] = []
         return state
 
     def _run_calls(self, calls):
@@ -1035,11 +1067,15 @@ class NoiseModel:
         return (*sweep, changed, previous if changed else phase)
 
     def _adaptive_call(self, which, fused, t, dt, phase_acc, la_out, sweep, force,
-                       catch_up=False, step_index=None):
+                       catch_up=False, step_index=None, clock_index=None):
         """(which, arguments) of :func:`enoise.noise.compiled.adaptive_step` on the grid
         (``which`` "grid") or the receiver lines ("line"); ``sweep`` from
-        :meth:`_adaptive_step_data`; checked here, run by :meth:`_run_calls`."""
+        :meth:`_adaptive_step_data`; ``clock_index`` the schedule's step the bound is taken at
+        (default: its last), ``step_index`` the step evaluated (default: ``clock_index``);
+        checked here, run by :meth:`_run_calls`."""
         sched = self._schedules[which]
+        if clock_index is None:
+            clock_index = sched.steps - 1
         if which == "grid":
             x, y, rows, sources, near = (self._grid_x, self._grid_y, self._grid_metrics.rows,
                                          self._source_grid_rows, self._near_field)
@@ -1053,8 +1089,8 @@ class NoiseModel:
         return which, (x, y, *fused.args(), float(t), float(dt), 1.0 / self.sound_speed,
                               10.0 ** (LEVEL_FLOOR_DB / 10.0), rows, phase_acc.rows,
                               skipped.rows, sources, near, la_out,
-                              sched.steps - 1 if step_index is None else step_index,
-                              sched.steps - 1, sched.prefix_dt, sched.prefix_tdt,
+                              clock_index if step_index is None else step_index,
+                              clock_index, sched.prefix_dt, sched.prefix_tdt,
                               sched.step_time, sched.path, sched.turn, sched.level,
                               sched.last_step, sched.last_g, sched.r_eval, sched.inverse_step,
                               sweep[3], sched.tile_s, sched.tile_r, sched.tile_inverse,

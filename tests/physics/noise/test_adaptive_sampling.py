@@ -286,3 +286,33 @@ def test_a_failure_on_the_kernel_thread_surfaces_once_and_keeps_the_results():
     r = m.result()
     assert np.all(np.isfinite(r["SEL"])) and np.all(r["SEL"] >= sel_before.reshape(r["SEL"].shape) - 1e-9)
     assert np.isnan(r["LA_step_max"][-1]) and np.all(np.isfinite(r["LA_step_max"][:-1]))
+
+
+def test_the_steps_queued_after_a_failed_kernel_step_are_not_accumulated():
+    """Two steps' kernel calls may be queued at once (model.KERNEL_QUEUE): when the first
+    fails, the one queued behind it is not run, so the grid holds exactly the steps before
+    the failure (the same SEL to the bit) and the error is raised by the join, once."""
+    from enoise.errors import ModelRangeError
+    from enoise.noise.model import KERNEL_QUEUE
+
+    assert KERNEL_QUEUE >= 2
+    m = _model("adaptive")
+    spectrum = _flat_spectrum(130.0)
+    for k in range(1, 6):
+        m.step_spectrum(0.1 * k, 0.1, _source(x=-2000.0 + 10.0 * k, vx=100.0), spectrum)
+    m.wait()
+    sel_before = m.grid_metrics.SEL.copy()
+
+    def broken(*args):
+        raise ModelRangeError("injected failure")
+
+    m._compiled_inputs = broken
+    m.step_spectrum(0.6, 0.1, _source(x=-1940.0, vx=100.0), spectrum)
+    del m._compiled_inputs   # the next step's calls are valid, but queued behind the failure
+    m.step_spectrum(0.7, 0.1, _source(x=-1930.0, vx=100.0), spectrum)
+    with pytest.raises(ModelRangeError, match="injected failure"):
+        m.wait()
+    m.wait()   # raised once
+    np.testing.assert_array_equal(m.grid_metrics.SEL, sel_before)
+    r = m.result()
+    assert np.all(np.isnan(r["LA_step_max"][-2:])) and np.all(np.isfinite(r["LA_step_max"][:-2]))
