@@ -374,21 +374,53 @@ def ground_effect_factor_points(f_band, r1, r2, cos_theta_incidence, Z: Impedanc
         cos[:, None], Z, c, n_sub, phase_average)`` to 1e-11 relative
         (tests/physics/noise/test_ground_compiled.py).
     """
-    from .compiled import ground_effect_points
+    return BandGroundEffect(f_band, Z, c, n_sub, phase_average).factor(r1, r2,
+                                                                       cos_theta_incidence)
 
-    f_band = np.asarray(f_band, dtype=float)
-    r1 = np.ascontiguousarray(r1, dtype=float)
-    r2 = np.ascontiguousarray(r2, dtype=float)
-    if f_band.ndim != 1 or r1.ndim != 1 or r1.shape != r2.shape:
-        raise ModelRangeError("ground_effect_factor_points: f_band (n_bands,), r1 and r2 (n,)")
-    c = float(c)
-    n_sub = _check_ground_effect_arguments(f_band, r1, r2, c, n_sub)
-    cos_theta = np.ascontiguousarray(np.broadcast_to(_check_cos(cos_theta_incidence), r1.shape))
-    f_sub = f_band[None, :] * bands.sub_band_frequencies(1.0, n_sub)[:, None]   # (n_sub, n_bands)
-    beta = _admittance(Z(f_sub)) if callable(Z) else _admittance(Z)
-    beta = np.ascontiguousarray(np.broadcast_to(beta, f_sub.shape), dtype=complex)
-    return ground_effect_points(2.0 * np.pi / c * f_sub, beta, r1, r2, cos_theta,
-                                half_relative_slice_width(n_sub), bool(phase_average))
+
+class BandGroundEffect:
+    """:func:`ground_effect_factor_points` for fixed bands, ground and sound speed: the
+    sub-frequency wavenumbers and admittances are computed once (the impedance model is not
+    evaluated again for every set of points).
+
+    Parameters
+    ----------
+    f_band, Z, c, n_sub, phase_average :
+        As in :func:`ground_effect_factor_points`.
+    """
+
+    def __init__(self, f_band, Z: ImpedanceLike, c, n_sub: int = N_SUB_DEFAULT,
+                 phase_average: bool = True):
+        f_band = np.asarray(f_band, dtype=float)
+        if f_band.ndim != 1:
+            raise ModelRangeError("ground_effect_factor_points: f_band (n_bands,)")
+        c = float(c)
+        n_sub = _check_ground_effect_arguments(f_band, np.ones(1), np.ones(1), c, n_sub)
+        f_sub = f_band[None, :] * bands.sub_band_frequencies(1.0, n_sub)[:, None]  # (n_sub, nb)
+        beta = _admittance(Z(f_sub)) if callable(Z) else _admittance(Z)
+        self.beta_sub = np.ascontiguousarray(np.broadcast_to(beta, f_sub.shape), dtype=complex)
+        self.k_sub = 2.0 * np.pi / c * f_sub
+        self.half_relative_slice_width = half_relative_slice_width(n_sub)
+        self.phase_average = bool(phase_average)
+
+    def factor(self, r1, r2, cos_theta_incidence) -> np.ndarray:
+        """G [-] (n, n_bands) of the points: direct and image path r1, r2 [m] and cosine of
+        the angle of incidence, arrays (n,)."""
+        from .compiled import ground_effect_points
+
+        r1 = np.ascontiguousarray(r1, dtype=float)
+        r2 = np.ascontiguousarray(r2, dtype=float)
+        if r1.ndim != 1 or r1.shape != r2.shape:
+            raise ModelRangeError("ground_effect_factor_points: r1 and r2 (n,)")
+        if not (np.all(np.isfinite(r1)) and np.all(np.isfinite(r2))) or np.any(r1 <= 0.0):
+            raise ModelRangeError("ground_effect_factor: path lengths must be finite and r1 > 0")
+        if np.any(r2 < r1 * (1.0 - 1e-12)):
+            raise ModelRangeError("ground_effect_factor: the image path r2 must not be shorter "
+                                  "than the direct path r1")
+        cos_theta = np.ascontiguousarray(np.broadcast_to(_check_cos(cos_theta_incidence),
+                                                         r1.shape))
+        return ground_effect_points(self.k_sub, self.beta_sub, r1, r2, cos_theta,
+                                    self.half_relative_slice_width, self.phase_average)
 
 
 def exact_reflected_field(f, source_height, receiver_height, horizontal_distance, Z, c, n_per_segment: int = 32):

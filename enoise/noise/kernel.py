@@ -128,6 +128,20 @@ class Propagation:
         """True when the ground reflection is modelled."""
         return self.impedance is not None
 
+    def ground_effect(self):
+        """The band-averaged ground effect of these bands, ground and sound speed
+        (:class:`enoise.noise.ground_reflection.BandGroundEffect`), made once per instance;
+        None without ground."""
+        if not self.ground:
+            return None
+        known = self.__dict__.get("_ground_effect")
+        if known is None:
+            from .ground_reflection import BandGroundEffect
+
+            known = BandGroundEffect(self.f, self.impedance, self.sound_speed, n_sub=self.n_sub)
+            object.__setattr__(self, "_ground_effect", known)   # frozen: the cache only
+        return known
+
 
 def ground_factor(prop: Propagation, r1, r2, cos_incidence) -> np.ndarray:
     """Band-averaged ground-effect factor ``G`` [-] per (point, band); ones without ground.
@@ -148,10 +162,7 @@ def ground_factor(prop: Propagation, r1, r2, cos_incidence) -> np.ndarray:
     n_bands = np.shape(prop.f)[0]
     if not prop.ground:
         return np.ones((r1.shape[0], n_bands))
-    from .ground_reflection import ground_effect_factor_points
-
-    return ground_effect_factor_points(prop.f, r1, r2, cos_incidence, prop.impedance,
-                                       prop.sound_speed, n_sub=prop.n_sub)
+    return prop.ground_effect().factor(r1, r2, cos_incidence)
 
 
 def check_far_field_distance(far_field_distance) -> float:

@@ -451,16 +451,24 @@ class _TableSpectrum:
     """Spectrum function of term ``k`` of a source table: mean-square pressure linear in
     emission angle between the table's nodes (adaptive sampling's observer spectra)."""
 
-    def __init__(self, table, k: int):
+    def __init__(self, table, k: int, nodes: dict | None = None):
         self.power = table.power[k]
         self.theta0, self.dtheta = table.theta0, table.dtheta
+        # the node index and weight of the last angles, shared by the terms of one table
+        # (they are called with the same angles)
+        self._nodes = {} if nodes is None else nodes
 
     def __call__(self, theta):
-        x = (np.asarray(theta, dtype=float) - self.theta0) / self.dtheta
-        n = self.power.shape[0]
-        x = np.clip(x, 0.0, n - 1.0)
-        i = np.minimum(x.astype(int), n - 2)
-        w = (x - i)[:, None]
+        known = self._nodes.get("theta")
+        if known is not None and known[0] is theta:
+            i, w = known[1], known[2]
+        else:
+            x = (np.asarray(theta, dtype=float) - self.theta0) / self.dtheta
+            n = self.power.shape[0]
+            x = np.clip(x, 0.0, n - 1.0)
+            i = np.minimum(x.astype(int), n - 2)
+            w = (x - i)[:, None]
+            self._nodes["theta"] = (theta, i, w)
         return self.power[i] * (1.0 - w) + self.power[i + 1] * w
 
 
@@ -526,6 +534,9 @@ class NoiseModel:
         self._grid_y = gy.astype(np.float32)
         self._grid_bounds = tuple(np.array([a.min(), a.max()]) if a.size else a
                                   for a in (self._grid_x, self._grid_y))
+        # the grid's axes as the receivers hold them (float32), for progress()
+        self._grid_axes = tuple(np.asarray(a, dtype=np.float32).astype(float)
+                                for a in (params.grid.x, params.grid.y))
         corners_x = np.array([params.grid.x_min, params.grid.x_max])
         corners_y = np.array([params.grid.y_min, params.grid.y_max])
         self._corners = np.array(np.meshgrid(corners_x, corners_y)).reshape(2, -1)
@@ -764,7 +775,8 @@ class NoiseModel:
         else:
             table_s = self._source_table_kept
             self.source_reuses += 1
-        obs_terms = [(s_i, c, _TableSpectrum(table_s, k))
+        nodes: dict = {}
+        obs_terms = [(s_i, c, _TableSpectrum(table_s, k, nodes))
                      for k, (s_i, c) in enumerate(zip(table_s.source, table_s.azimuth))]
         return table_s, obs_terms
 
@@ -1210,8 +1222,7 @@ class NoiseModel:
         if speed <= 0.0:
             return 0.0
         # per grid row y_j: the nodes x_i with (x_i - sx) ux + (y_j - sy) uy <= 0
-        x = np.asarray(self.params.grid.x, dtype=np.float32).astype(float)
-        y = np.asarray(self.params.grid.y, dtype=np.float32).astype(float)
+        x, y = self._grid_axes
         ux, uy = vx / speed, vy / speed
         offset = (y - source_y) * uy
         if ux == 0.0:
@@ -1281,8 +1292,11 @@ class NoiseModel:
                 if m:
                     la_max[k] = hist.LA_running_max[m - 1, k]
                     exposure[k] = hist.exposure_running_sum[m - 1, k]
-                la[k] = metrics.level_at_reception_time(tr, hist.LA[:n, k], t)
-                oaspl[k] = metrics.level_at_reception_time(tr, hist.OASPL[:n, k], t)
+                # the samples bracketing t (t_reception[m - 1] <= t < t_reception[m]): the
+                # same interpolation as over all samples
+                pair = slice(max(m - 1, 0), m + 1)
+                la[k] = metrics.level_at_reception_time(tr[pair], hist.LA[:n, k][pair], t)
+                oaspl[k] = metrics.level_at_reception_time(tr[pair], hist.OASPL[:n, k][pair], t)
             sel = metrics.level_from_energy(exposure / metrics.SEL_REFERENCE_DURATION)
             la_max = np.maximum(la_max, la)  # the interpolated level arriving now counts
         return {"LA": la, "OASPL": oaspl, "LA_max": la_max, "SEL": sel}
