@@ -34,6 +34,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+# one BLAS thread, as the enoise command (orchestrator/cli.py), set before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))

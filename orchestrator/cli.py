@@ -19,7 +19,14 @@ import tempfile
 import textwrap
 from pathlib import Path
 
-from enoise.errors import CouplingError, ScenarioError
+# One BLAS thread, set before numpy loads OpenBLAS (a value the user set is kept).  The models'
+# matrix products are small, but a few per step are large enough for OpenBLAS to hand half to
+# its second thread, which then spins between calls: on the default take-off at 50 m that
+# thread burnt 3.1 s of CPU the co-simulation's own two threads needed (measured: 4 s less
+# CPU, the same results to the bit).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from enoise.errors import CouplingError, ScenarioError  # noqa: E402
 
 EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
