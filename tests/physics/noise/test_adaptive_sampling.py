@@ -262,10 +262,9 @@ def test_complete_takeoff_footprint_within_the_guard():
     assert fast.grid_evaluations < 0.2 * fast.steps * fast.params.grid.count
 
 
-def test_a_failure_on_the_kernel_thread_surfaces_once_and_keeps_the_results():
-    """The kernel's part of a step runs on a second thread (NoiseModel, "Concurrency"): an
-    error there is raised by the next join (here wait()), once; the results up to the failed
-    step are still written, with the failed step's grid maximum left NaN."""
+def _model_with_a_failing_sixth_step():
+    """(model, spectrum, grid SEL after five good steps) of an adaptive model whose sixth
+    step (t = 0.6 s) is taken with its compiled inputs failing ("injected failure")."""
     from enoise.errors import ModelRangeError
 
     m = _model("adaptive")
@@ -280,6 +279,16 @@ def test_a_failure_on_the_kernel_thread_surfaces_once_and_keeps_the_results():
 
     m._compiled_inputs = broken
     m.step_spectrum(0.6, 0.1, _source(x=-1940.0, vx=100.0), spectrum)
+    return m, spectrum, sel_before
+
+
+def test_a_failure_on_the_kernel_thread_surfaces_once_and_keeps_the_results():
+    """The kernel's part of a step runs on a second thread (NoiseModel, "Concurrency"): an
+    error there is raised by the next join (here wait()), once; the results up to the failed
+    step are still written, with the failed step's grid maximum left NaN."""
+    from enoise.errors import ModelRangeError
+
+    m, spectrum, sel_before = _model_with_a_failing_sixth_step()
     with pytest.raises(ModelRangeError, match="injected failure"):
         m.wait()
     m.wait()   # raised once
@@ -296,18 +305,7 @@ def test_the_steps_queued_after_a_failed_kernel_step_are_not_accumulated():
     from enoise.noise.model import KERNEL_QUEUE
 
     assert KERNEL_QUEUE >= 2
-    m = _model("adaptive")
-    spectrum = _flat_spectrum(130.0)
-    for k in range(1, 6):
-        m.step_spectrum(0.1 * k, 0.1, _source(x=-2000.0 + 10.0 * k, vx=100.0), spectrum)
-    m.wait()
-    sel_before = m.grid_metrics.SEL.copy()
-
-    def broken(*args):
-        raise ModelRangeError("injected failure")
-
-    m._compiled_inputs = broken
-    m.step_spectrum(0.6, 0.1, _source(x=-1940.0, vx=100.0), spectrum)
+    m, spectrum, sel_before = _model_with_a_failing_sixth_step()
     del m._compiled_inputs   # the next step's calls are valid, but queued behind the failure
     m.step_spectrum(0.7, 0.1, _source(x=-1930.0, vx=100.0), spectrum)
     with pytest.raises(ModelRangeError, match="injected failure"):
