@@ -20,10 +20,11 @@ import textwrap
 from pathlib import Path
 
 # One BLAS thread, set before numpy loads OpenBLAS (a value the user set is kept).  The models'
-# matrix products are small, but a few per step are large enough for OpenBLAS to hand half to
-# its second thread, which then spins between calls: on the default take-off at 50 m that
-# thread burnt 3.1 s of CPU the co-simulation's own two threads needed (measured: 4 s less
-# CPU, the same results to the bit).
+# matrix products are small, but one (the footprint-completion bound, once a second of flight)
+# is large enough for OpenBLAS to hand half to its second thread, which then spins between
+# calls: on the default take-off at 50 m that thread took 3.5-4 s of CPU from the
+# co-simulation's threads and from cases run in parallel (the same results to the bit; the
+# single run's wall time did not change measurably on a two-core machine).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from enoise.errors import CouplingError, ScenarioError  # noqa: E402
