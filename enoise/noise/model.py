@@ -989,14 +989,18 @@ class NoiseModel:
     # Concurrency.  With adaptive receiver sampling the kernel's part of a step (_adaptive_job:
     # the propagation and term tables, compiled.adaptive_step, compiled without the GIL) runs
     # on one second thread while this thread goes on with the observers, the co-simulation
-    # with the flight and engine steps and the next step's source table and observer levels;
-    # the next step joins it before it touches an accumulator or a schedule, and the
-    # completion test, result(), finish(), wait(), pickling and the public grid properties
-    # join it first.  It reads and writes only the tables' caches, the grid and line
-    # accumulators, the phase accumulators of steps already begun and the schedules, which
-    # nothing else touches in between, so results are those of running it in place, to the
-    # bit.  This thread's own compiled calls there (the observers' ground effect, a few points)
-    # stay on it (compiled.GROUND_PARALLEL_POINTS): no two parallel regions at once.
+    # with the flight and engine steps and the next step's source table and observer levels.
+    # Up to KERNEL_QUEUE steps' calls are queued there, in order: a step joins the older ones
+    # before it touches an accumulator, and the completion test, result(), finish(), wait(),
+    # pickling and the public grid properties join them all first.  While the last queued step
+    # may still run, this thread only records the new step in the schedules (a new index of
+    # their running sums; the job took its own index when its step was recorded) and may
+    # create a new phase's accumulators.  The calls read and write only the tables' caches,
+    # the grid and line accumulators, the accumulators of phases already begun and the
+    # schedules' receiver state, which nothing else touches in between, so results are those
+    # of running them in place, to the bit.  This thread's own compiled calls there (the
+    # observers' ground effect, a few points) stay on it (compiled.GROUND_PARALLEL_POINTS):
+    # no two parallel regions at once.
 
     def _submit(self, job, step_index: int) -> None:
         from concurrent.futures import ThreadPoolExecutor
