@@ -214,12 +214,23 @@ def _q(k, r2, cos_theta, beta):
 
 def _check_ground_effect_arguments(f_band, r1, r2, c, n_sub) -> int:
     """The checks of :func:`ground_effect_factor` on validated arrays; returns n_sub."""
-    if not np.all(np.isfinite(f_band)) or np.any(f_band <= 0.0):
-        raise ModelRangeError("ground_effect_factor: frequencies must be finite and > 0 Hz")
+    n_sub = _check_band_arguments(f_band, c, n_sub)
+    _check_paths(r1, r2)
+    return n_sub
+
+
+def _check_paths(r1, r2) -> None:
+    """Direct and image paths finite, r1 > 0 and r2 >= r1 (to rounding) [m]."""
     if not (np.all(np.isfinite(r1)) and np.all(np.isfinite(r2))) or np.any(r1 <= 0.0):
         raise ModelRangeError("ground_effect_factor: path lengths must be finite and r1 > 0")
     if np.any(r2 < r1 * (1.0 - 1e-12)):
         raise ModelRangeError("ground_effect_factor: the image path r2 must not be shorter than the direct path r1")
+
+
+def _check_band_arguments(f_band, c, n_sub) -> int:
+    """Frequencies and sound speed finite and > 0, n_sub >= 1; returns n_sub."""
+    if not np.all(np.isfinite(f_band)) or np.any(f_band <= 0.0):
+        raise ModelRangeError("ground_effect_factor: frequencies must be finite and > 0 Hz")
     if not np.all(np.isfinite(c)) or np.any(c <= 0.0):
         raise ModelRangeError("ground_effect_factor: speed of sound must be finite and > 0 m/s")
     n_sub = int(n_sub)
@@ -395,7 +406,7 @@ class BandGroundEffect:
         if f_band.ndim != 1:
             raise ModelRangeError("ground_effect_factor_points: f_band (n_bands,)")
         c = float(c)
-        n_sub = _check_ground_effect_arguments(f_band, np.ones(1), np.ones(1), c, n_sub)
+        n_sub = _check_band_arguments(f_band, c, n_sub)
         f_sub = f_band[None, :] * bands.sub_band_frequencies(1.0, n_sub)[:, None]  # (n_sub, nb)
         beta = _admittance(Z(f_sub)) if callable(Z) else _admittance(Z)
         self.beta_sub = np.ascontiguousarray(np.broadcast_to(beta, f_sub.shape), dtype=complex)
@@ -412,11 +423,7 @@ class BandGroundEffect:
         r2 = np.ascontiguousarray(r2, dtype=float)
         if r1.ndim != 1 or r1.shape != r2.shape:
             raise ModelRangeError("ground_effect_factor_points: r1 and r2 (n,)")
-        if not (np.all(np.isfinite(r1)) and np.all(np.isfinite(r2))) or np.any(r1 <= 0.0):
-            raise ModelRangeError("ground_effect_factor: path lengths must be finite and r1 > 0")
-        if np.any(r2 < r1 * (1.0 - 1e-12)):
-            raise ModelRangeError("ground_effect_factor: the image path r2 must not be shorter "
-                                  "than the direct path r1")
+        _check_paths(r1, r2)
         cos_theta = np.ascontiguousarray(np.broadcast_to(_check_cos(cos_theta_incidence),
                                                          r1.shape))
         return ground_effect_points(self.k_sub, self.beta_sub, r1, r2, cos_theta,

@@ -233,12 +233,17 @@ def test_parameters_rejected_at_initialisation_exit_2(demo_fmus, tmp_path):
     assert meta["status"] == "failed" and meta["failed_stage"] == "initialisation"
 
 
-@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs Linux /proc to count threads")
 def test_the_enoise_command_loads_openblas_with_one_thread():
     """The command sets OPENBLAS_NUM_THREADS=1 before numpy loads (orchestrator/cli.py): no
     BLAS worker thread is started, so none spins beside the co-simulation.  Reference: the
-    thread count of a plain ``import numpy`` on a machine with more than one core."""
+    thread count (Linux /proc, the supported platform) of a plain ``import numpy`` on a
+    machine with more than one core."""
     env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    setting = subprocess.run([sys.executable, "-c", "import orchestrator.cli, os; "
+                              "print(os.environ['OPENBLAS_NUM_THREADS'])"],
+                             capture_output=True, text=True, env=env, check=True)
+    assert setting.stdout.strip() == "1"
+    assert Path("/proc/self/task").is_dir(), "threads are counted in Linux /proc"
     count = "import os; print(len(os.listdir('/proc/self/task')))"
     with_cli = subprocess.run([sys.executable, "-c", "import orchestrator.cli, numpy; " + count],
                               capture_output=True, text=True, env=env, check=True)
