@@ -120,6 +120,8 @@ def trailing_edge_thickness(area, span, flight_mach, T_amb, p_amb) -> float:
 
 
 def _check(f, theta, geometry, flight_mach, T_amb, p_amb, flap_deflection, gear, phi):
+    """The arguments checked (ModelRangeError naming the first one out of range):
+    (f, theta, M_0, T_amb, p_amb, flap deflection >= 0, gear, phi)."""
     f, theta = check_spectrum_arguments(SOURCE, f, theta)
     m0 = finite_number(SOURCE, "flight_mach", flight_mach, 0.0)
     if m0 >= 1.0:
@@ -209,12 +211,11 @@ def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_a
     """:func:`fink_airframe_spectrum` at several azimuths ``phis`` [rad] (one array per azimuth,
     the same values as separate calls): the azimuth-independent band shapes are computed once.
     """
-    checked = [_check(f, theta, geometry, flight_mach, T_amb, p_amb, flap_deflection, gear, phi)
-               for phi in phis]
-    if not checked:
+    if not len(phis):
         return []
-    f, theta, m0, t0, p0, flap, g, _ = checked[0]
-    phis = [c[-1] for c in checked]
+    f, theta, m0, t0, p0, flap, g, _ = _check(f, theta, geometry, flight_mach, T_amb, p_amb,
+                                              flap_deflection, gear, phis[0])
+    phis = [finite_number(SOURCE, "phi", phi) for phi in phis]
     unknown = [c for c in components if c not in COMPONENTS]
     if unknown or not components:
         raise ModelRangeError(f"{SOURCE}: components {tuple(components)!r}; allowed: {COMPONENTS}")

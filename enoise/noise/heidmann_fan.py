@@ -78,6 +78,12 @@ SOURCE = "Heidmann fan noise"
 P_REF = 20e-6
 COMPONENTS = ("inlet_broadband", "discharge_broadband", "inlet_tones", "discharge_tones",
               "combination_tones")
+#: The components whose band levels are continuous in emission angle: the broadband and the
+#: combination tones follow spectrum shapes of the emitted frequency (Figures 5 and 14; the two
+#: lines of Figure 14 meet at f/f_b = 1/2^k).  Each rotor-stator tone harmonic lies in the one
+#: band that holds its Doppler-shifted frequency, so its band levels jump where that frequency
+#: crosses a band edge.
+CONTINUOUS_COMPONENTS = ("inlet_broadband", "discharge_broadband", "combination_tones")
 BROADBAND_REVISIONS = ("heidmann", "geae")
 #: Hard and soft limits (module docstring).
 TIP_MACH_MAX = 2.0
@@ -223,19 +229,30 @@ def combination_tone_db(mtr, f_emitted, bpf) -> np.ndarray:
     x = np.asarray(f_emitted) / bpf
     total = np.zeros_like(x)
     lm = math.log10(mtr)
+    lx = np.log10(x)
     for k, m_break, s1, o1, s2, o2, s3, o3, s4, o4 in c:
         f1 = s1 * lm + o1 if mtr < m_break else s2 * lm + o2
-        f3 = np.where(x <= 1.0 / 2.0**k, s4 * np.log10(x) + o4, s3 * np.log10(x) + o3)
+        f3 = np.where(x <= 1.0 / 2.0**k, s4 * lx + o4, s3 * lx + o3)
         total += 10.0 ** ((f1 + f3) / 10.0)
     return 10.0 * np.log10(total)
 
 
 def _tone_bands(f, tone_observed):
-    """Band index (n_theta,) holding each tone frequency, -1 if none (edges f 10^(+-1/20))."""
+    """Band index (n_theta,) holding each tone frequency, -1 if none (edges f 10^(+-1/20));
+    the lowest such band where two bands' edges overlap (by rounding)."""
     lo = f * 10.0 ** -0.05
     hi = f * 10.0 ** 0.05
-    inside = (tone_observed[:, None] >= lo[None, :]) & (tone_observed[:, None] < hi[None, :])
-    return np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
+    if f.size < 2 or not np.all(np.diff(f) > 0.0):   # unordered bands: test every band
+        inside = (tone_observed[:, None] >= lo[None, :]) & (tone_observed[:, None] < hi[None, :])
+        return np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
+    # ordered bands: only the last band starting at or below the tone and the one before it
+    # can hold it (a band's edges span a factor 10^0.1, the centres at least about as much)
+    k = np.searchsorted(lo, tone_observed, side="right") - 1
+    below = np.maximum(k - 1, 0)
+    at = np.maximum(k, 0)
+    in_below = (k >= 1) & (tone_observed >= lo[below]) & (tone_observed < hi[below])
+    in_at = (k >= 0) & (tone_observed < hi[at])
+    return np.where(in_below, below, np.where(in_at, at, -1))
 
 
 def heidmann_fan_spectrum(f, theta, state: FanState, flight_mach, T_amb, p_amb, *,

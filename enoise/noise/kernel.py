@@ -589,6 +589,11 @@ class SourceTerms:
     source : tuple of int (n_terms,)
         Index of the source each term belongs to, 0..n_sources-1.
     n_sources : int
+    smooth_power : ndarray float64 (n_terms, n_theta, n_bands) or None
+        ``power`` without the parts whose band levels jump with emission angle (a tone
+        changes band where its Doppler-shifted frequency crosses a band edge), for the
+        directivity's curvature in adaptive receiver sampling
+        (:class:`enoise.noise.sampling.StepSweep`); None: the same as ``power``.
     """
 
     theta0: float
@@ -597,6 +602,7 @@ class SourceTerms:
     azimuth: tuple
     source: tuple
     n_sources: int
+    smooth_power: np.ndarray | None = None
 
     def total_table(self) -> SpectrumTable:
         """An upper bound over azimuth of the summed sources as a dB :class:`SpectrumTable`
@@ -649,7 +655,10 @@ def tabulate_source_terms(terms, n_sources: int, n_bands: int, n_theta: int = 36
     Parameters
     ----------
     terms : sequence of (source index, cos(phi) node or None, SpectrumFunction)
-        Each source: one term with None, or three with the AZIMUTH_NODES.
+        Each source: one term with None, or three with the AZIMUTH_NODES.  A spectrum
+        function with band levels that jump with emission angle may carry
+        ``smooth_spectrum``, the same function without those parts
+        (:attr:`SourceTerms.smooth_power`).
     n_sources, n_bands : int
     n_theta : int
         Nodes over 0..180 deg (361: 0.5 deg).
@@ -659,9 +668,15 @@ def tabulate_source_terms(terms, n_sources: int, n_bands: int, n_theta: int = 36
         raise ModelRangeError(f"tabulate_source_terms: n_theta = {n_theta} < 2")
     theta = np.linspace(0.0, np.pi, n_theta)
     power = np.stack([_source_p2(fn, theta, n_bands) for _, _, fn in terms])
+    smooth = [getattr(fn, "smooth_spectrum", None) for _, _, fn in terms]
+    smooth_power = None
+    if any(fn is not None for fn in smooth):
+        smooth_power = np.stack([power[t] if fn is None else _source_p2(fn, theta, n_bands)
+                                 for t, fn in enumerate(smooth)])
     return SourceTerms(theta0=0.0, dtheta=float(theta[1] - theta[0]), power=power,
                        azimuth=tuple(c for _, c, _ in terms),
-                       source=tuple(int(s) for s, _, _ in terms), n_sources=int(n_sources))
+                       source=tuple(int(s) for s, _, _ in terms), n_sources=int(n_sources),
+                       smooth_power=smooth_power)
 
 
 @dataclass(frozen=True)

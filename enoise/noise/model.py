@@ -766,11 +766,15 @@ class NoiseModel:
             rebuilt = True
             self._source_cache[k] = (key, part) if key is not None else None
         if rebuilt or self._source_table_kept is None:
+            smooth = None
+            if any(r.smooth_power is not None for r in rows):
+                smooth = np.concatenate([r.power if r.smooth_power is None else r.smooth_power
+                                         for r in rows])
             table_s = SourceTerms(theta0=rows[0].theta0, dtheta=rows[0].dtheta,
                                   power=np.concatenate([r.power for r in rows]),
                                   azimuth=tuple(c for r in rows for c in r.azimuth),
                                   source=tuple(k for k, r in enumerate(rows) for _ in r.azimuth),
-                                  n_sources=n_s)
+                                  n_sources=n_s, smooth_power=smooth)
             self._source_table_kept = table_s
         else:
             table_s = self._source_table_kept
@@ -834,7 +838,7 @@ class NoiseModel:
         if fused is not None:
             la_step_max, la_grid = self._accumulate_compiled(fused, t, dt, phase_grid,
                                                              phase_line, bool(due), phase,
-                                                             source, table_s.power)
+                                                             source, table_s)
         else:
             self._grid_metrics.update(t, dt, lv.LA, lv.r1, lv.doppler, c)
             for k, acc in enumerate(self._source_grid):
@@ -906,7 +910,7 @@ class NoiseModel:
 
     def _accumulate_compiled(self, fused, t: float, dt: float, phase_grid, phase_line,
                              keep_levels: bool, phase: int = 1, source: SourceState | None = None,
-                             terms_power: np.ndarray | None = None):
+                             terms: SourceTerms | None = None):
         """Grid and receiver-line update of one step with the fused compiled kernel
         (:func:`enoise.noise.compiled.source_step`, or with adaptive receiver sampling
         :func:`enoise.noise.compiled.adaptive_step`): returns (largest grid LA of the step
@@ -918,7 +922,7 @@ class NoiseModel:
         la_grid = np.empty(self._grid_x.size if keep_levels else 0)
         lines = bool(self.params.receiver_lines)
         if self._adaptive:
-            sweep = self._adaptive_step_data(t, dt, phase, source, terms_power)
+            sweep = self._adaptive_step_data(t, dt, phase, source, terms)
             force = keep_levels or sweep[4]
             self._count_steps(phase_grid, phase_line, lines)
             clock = {which: sched.steps - 1 for which, sched in self._schedules.items()}
@@ -1057,7 +1061,7 @@ class NoiseModel:
                 stats = out
         return stats
 
-    def _adaptive_step_data(self, t, dt, phase, source, terms_power):
+    def _adaptive_step_data(self, t, dt, phase, source, terms: SourceTerms):
         """(V dt, beta, level sweep, 1/angle-step table (StepSweep.step), phase changed,
         skipped-steps phase) of a step with
         adaptive receiver sampling (enoise.noise.sampling), the steps recorded in the
@@ -1073,8 +1077,9 @@ class NoiseModel:
         axes = (body_x_axis(source.phi, source.theta, source.psi),
                 body_z_axis(source.phi, source.theta, source.psi))
         speed = float(np.linalg.norm(source.velocity))
-        sweep = self._sweep.step(speed, float(dt), axes, terms_power,
-                                 float(np.pi / (p.n_theta - 1)), self.propagation.weighting)
+        sweep = self._sweep.step(speed, float(dt), axes, terms.power,
+                                 float(np.pi / (p.n_theta - 1)), self.propagation.weighting,
+                                 smooth_power=terms.smooth_power)
         for sched in self._schedules.values():
             sched.add_step(float(t), float(dt), *sweep[:3])
         previous = self._previous_phase

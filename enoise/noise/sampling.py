@@ -8,7 +8,8 @@ by at most a factor exp(angle step), the body axes turn by at most the angle ste
 source's A-weighted level at 1 m by at most ``level_step`` [dB] at any emission angle, summed
 as a sweep that must stay <= 1.  The angle step is the smaller of ``sampling_angle`` and the
 step over which the directivity around the receiver's emission angle, interpolated
-linearly, errs by at most ``sampling_error`` [dB] (:func:`angle_steps`).  The steps in
+linearly, errs by at most ``sampling_error`` [dB] (:func:`angle_steps`; the directivity
+without the parts whose band levels jump with angle, :meth:`StepSweep.step`).  The steps in
 between are filled by linear interpolation in emission time of the receiver's
 Doppler-weighted energies (total and per source), so a level
 that changes linearly in energy is integrated exactly, like the rectangle rule of every-step
@@ -117,14 +118,31 @@ class StepSweep:
         self._inverse = None
 
     def step(self, speed: float, dt: float, axes, power: np.ndarray, dtheta: float,
-             weighting_db: np.ndarray) -> tuple[float, float, float, np.ndarray]:
+             weighting_db: np.ndarray, smooth_power: np.ndarray | None = None
+             ) -> tuple[float, float, float, np.ndarray]:
         """(V dt [m], beta [rad], dL / level_step [-], 1/angle step at the emission-angle
         nodes [1/rad]) of this step (compiled.adaptive_step): ``beta`` the turn of the body
         axes and ``dL`` the largest change of the source level at 1 m over the emission
-        angles since the previous step."""
+        angles since the previous step.
+
+        The angle steps follow the curvature of the level of ``smooth_power`` (default
+        ``power``): the terms without their parts whose band levels jump with emission angle
+        (:attr:`enoise.noise.kernel.SourceTerms.smooth_power`).  A jump is no curvature: its
+        second difference, the jump over the node spacing squared, would set steps of a few
+        tenths of a degree around every band-edge crossing of a tone, while the error of
+        interpolating across a jump is a share of the jump whatever the step (a shorter step
+        shortens the interval it spans, not the error).  ``dL`` is taken from ``power``, every
+        part included.  Measured on the take-off's complete footprint, 200 m grid, against
+        every-step sampling at half the emission step (the accuracy guard of
+        tests/physics/noise/test_adaptive_sampling.py): with the fan's rotor-stator tones
+        left out of the curvature, 34 % fewer evaluations, the largest differences unchanged
+        (LA,max 0.144 dB, SEL 0.043 dB; 99th percentiles 0.047 and 0.023 dB against 0.046 and
+        0.021 dB)."""
         if self._power is not power:   # a new source table
             level = source_level_at_1m(power, weighting_db)
-            self._inverse = 1.0 / angle_steps(level, dtheta, self.angle_step, self.error_db)
+            shape = level if smooth_power is None else source_level_at_1m(smooth_power,
+                                                                         weighting_db)
+            self._inverse = 1.0 / angle_steps(shape, dtheta, self.angle_step, self.error_db)
         else:
             level = self._level
         beta = axes_turn(self._axes, axes) if self._axes is not None else 0.0

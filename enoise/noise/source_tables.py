@@ -6,6 +6,8 @@ of column names, then numbers) are read by :func:`enoise.data.read_table`, re-ex
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..data import read_table  # noqa: F401  (the package's one table reader, re-exported)
@@ -42,7 +44,7 @@ def finite_number(source: str, name: str, value, lower=None, upper=None,
         v = float(value)
     except (TypeError, ValueError):
         raise ModelRangeError(f"{source}: {name} = {value!r} is not a number") from None
-    if not np.isfinite(v):
+    if not math.isfinite(v):
         raise ModelRangeError(f"{source}: {name} = {v} is not finite")
     if lower is not None and (v < lower or (v == lower and not lower_inclusive)):
         rel = ">=" if lower_inclusive else ">"

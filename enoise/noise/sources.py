@@ -233,12 +233,17 @@ def source_terms(names, f, source, jet, engine: EngineNoiseState | None,
                                                  engine.nozzle_design_Mach, m0, t0, p0)
             terms.append((k, None, fn))
         elif name == "fan":
-            from .heidmann_fan import heidmann_fan_spectrum
+            from .heidmann_fan import CONTINUOUS_COMPONENTS, heidmann_fan_spectrum
 
             state = _fan_state(engine, fan_geometry or FanGeometry.f100())
 
             def fn(theta, state=state):
                 return heidmann_fan_spectrum(f, theta, state, m0, t0, p0)
+
+            def broadband(theta, state=state):
+                return heidmann_fan_spectrum(f, theta, state, m0, t0, p0,
+                                             components=CONTINUOUS_COMPONENTS)
+            fn.smooth_spectrum = broadband   # the tones change band with emission angle
             terms.append((k, None, fn))
         elif name == "core":
             from .core_combustion import core_combustion_spectrum

@@ -187,6 +187,61 @@ def test_angle_steps_of_a_parabolic_peak():
     assert abs(0.0 - mid) <= e + 1e-12
 
 
+def test_angle_steps_follow_the_smooth_part_and_the_level_change_every_part():
+    """StepSweep.step on a directivity L = -a (theta - 2)^2 (a = 1000 dB/rad^2) with a 1 dB
+    jump at 90 deg (a tone changing band), flat in band: with the parabola alone as
+    ``smooth_power`` the steps are the parabola's, sqrt(8 e / (2 a)) (exact, as
+    test_angle_steps_of_a_parabolic_peak), not the jump's tenths of a degree; the level change
+    dL comes from the full power (the jump moved to 100 deg: 1 dB, exact)."""
+    from enoise.noise.iec61672_1 import a_weighting
+    from enoise.noise.sampling import StepSweep
+
+    theta = np.linspace(0.0, np.pi, 361)
+    d = theta[1] - theta[0]
+    a, e = 1000.0, 0.05
+    f = 1000.0 * 10.0 ** (np.arange(-13, 11) / 10.0)
+    weighting = a_weighting(f)
+    smooth_db = -a * (theta - 2.0) ** 2
+
+    def power(level_db):
+        return (10.0 ** (level_db / 10.0))[None, :, None] * np.ones((1, 1, f.size))
+
+    axes = (np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]))
+    sweep = StepSweep(np.radians(2.0), 0.5, e)
+    first = power(smooth_db + np.where(theta > np.radians(90.0), 1.0, 0.0))
+    _, _, level_change, inverse = sweep.step(100.0, 0.1, axes, first, d, weighting,
+                                             smooth_power=power(smooth_db))
+    assert level_change == 0.0
+    near_peak = np.abs(theta - 2.0) < np.radians(20.0)
+    np.testing.assert_allclose(1.0 / inverse[near_peak], np.sqrt(8.0 * e / (2.0 * a)),
+                               rtol=1e-9)
+    jumpy = StepSweep(np.radians(2.0), 0.5, e)
+    _, _, _, inverse_jump = jumpy.step(100.0, 0.1, axes, first, d, weighting)
+    assert np.degrees(1.0 / inverse_jump.max()) < 0.5   # the jump's "curvature"
+    second = power(smooth_db + np.where(theta > np.radians(100.0), 1.0, 0.0))
+    _, _, level_change, _ = sweep.step(100.0, 0.1, axes, second, d, weighting,
+                                       smooth_power=power(smooth_db))
+    assert level_change == pytest.approx(1.0 / 0.5, rel=1e-9)
+
+
+def test_source_table_keeps_the_smooth_part_of_a_spectrum():
+    """tabulate_source_terms: a spectrum function with ``smooth_spectrum`` gives that
+    function's values as its smooth_power rows, the other terms their power rows (exact);
+    without any, smooth_power is None."""
+    from enoise.noise.kernel import tabulate_source_terms
+
+    def jumpy(theta):
+        return np.where(np.asarray(theta)[:, None] > 1.0, 2.0, 1.0) * np.ones((1, 24))
+
+    jumpy.smooth_spectrum = lambda theta: np.ones((np.asarray(theta).size, 24))
+    flat = _flat_spectrum(100.0)
+    table = tabulate_source_terms([(0, None, jumpy), (1, None, flat)], 2, 24, 91)
+    np.testing.assert_array_equal(table.smooth_power[0], 1.0)
+    np.testing.assert_array_equal(table.smooth_power[1], table.power[1])
+    assert table.power[0].max() == 2.0
+    assert tabulate_source_terms([(0, None, flat)], 1, 24, 91).smooth_power is None
+
+
 def test_jump_keeps_the_last_sample_before_it():
     """A still source whose attitude jumps by 20 deg after 30 steps (as at the take-off's
     re-trim) and whose level drops there by 10 dB, rising by 0.04 dB per step before (evaluated every 12 steps, not in step 30): with

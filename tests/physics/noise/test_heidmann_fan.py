@@ -90,6 +90,41 @@ def test_tone_frequency_doppler_shift():
     assert F_BANDS[np.argmax(p2)] == pytest.approx(3162.3, rel=1e-3)
 
 
+def test_tone_bands_are_the_first_band_holding_each_tone():
+    """The band of each tone (searched in the ordered bands) is the first band whose edges
+    f 10^(-1/20) .. f 10^(1/20) hold it, -1 for none: the same as testing every band, for
+    tones spread over and beyond the bands (exact)."""
+    tones = np.geomspace(30.0, 15000.0, 4001)
+    lo, hi = F_BANDS * 10.0 ** -0.05, F_BANDS * 10.0 ** 0.05
+    inside = (tones[:, None] >= lo[None, :]) & (tones[:, None] < hi[None, :])
+    expected = np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
+    np.testing.assert_array_equal(hf._tone_bands(F_BANDS, tones), expected)
+    shuffled = F_BANDS[::-1]   # unordered bands: every band tested
+    inside = (tones[:, None] >= shuffled[None, :] * 10.0 ** -0.05) & (
+        tones[:, None] < shuffled[None, :] * 10.0 ** 0.05)
+    np.testing.assert_array_equal(hf._tone_bands(shuffled, tones),
+                                  np.where(inside.any(axis=1), inside.argmax(axis=1), -1))
+
+
+def test_continuous_components_have_no_jumps_in_angle():
+    """In flight (M0 = 0.4) a rotor-stator tone changes band where its Doppler-shifted
+    frequency crosses a band edge: the A-weighted level of all components jumps there (by
+    more than 0.05 dB between emission angles 0.01 deg apart, whatever the spacing), that of
+    CONTINUOUS_COMPONENTS changes by its slope times the spacing (below 0.01 dB; 0.026 dB at
+    0.05 deg)."""
+    from enoise.noise.iec61672_1 import a_weighting
+
+    theta = np.radians(np.linspace(0.0, 180.0, 18001))
+    weight = 10.0 ** (a_weighting(F_BANDS) / 10.0)
+    steps = {}
+    for name, components in (("all", hf.COMPONENTS), ("continuous", hf.CONTINUOUS_COMPONENTS)):
+        p2 = hf.heidmann_fan_spectrum(F_BANDS, theta, subsonic_fan(vane_count=25), 0.4,
+                                      288.15, 101325.0, components=components)
+        steps[name] = np.max(np.abs(np.diff(10.0 * np.log10(p2 @ weight))))
+    assert steps["all"] > 0.05
+    assert steps["continuous"] < 0.01
+
+
 def test_cut_off_fundamental():
     """V = 45 > 2 B with M_t = 0.7 < 1.05 |1 - V/B| is cut off: fundamental 8 dB lower than with
     V = 25 (not cut off), second harmonic unchanged (Heidmann Fig. 8, ANOPP eq. 8; exact)."""
