@@ -135,9 +135,9 @@ class StepSweep:
         part included.  Measured on the take-off's complete footprint, 200 m grid, against
         every-step sampling at half the emission step (the accuracy guard of
         tests/physics/noise/test_adaptive_sampling.py): with the fan's rotor-stator tones
-        left out of the curvature, 34 % fewer evaluations, the largest differences unchanged
-        (LA,max 0.144 dB, SEL 0.043 dB; 99th percentiles 0.047 and 0.023 dB against 0.046 and
-        0.021 dB)."""
+        left out of the curvature, 19 % fewer evaluations (2.93 M against 3.63 M), the
+        largest differences unchanged (LA,max 0.144 dB, SEL 0.043 dB; 99th percentiles 0.046
+        and 0.022 dB against 0.046 and 0.021 dB; contour areas within 0.15 % and 0.06 %)."""
         if self._power is not power:   # a new source table
             level = source_level_at_1m(power, weighting_db)
             shape = level if smooth_power is None else source_level_at_1m(smooth_power,
