@@ -288,6 +288,13 @@ def heidmann_fan_spectrum(f, theta, state: FanState, flight_mach, T_amb, p_amb, 
     ----------
     Heidmann, NASA TM X-71763 (1979), eqs. 4, 6, 8-10, 12, Figures 4-16; Zorumski 1982 sec. 8.1.
     """
+    return _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmonics,
+                      broadband_revision, False)[0]
+
+
+def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmonics,
+               broadband_revision, with_continuous):
+    """(spectrum, its CONTINUOUS_COMPONENTS part or None) of :func:`heidmann_fan_spectrum`."""
     f, theta, m0, t0, p0 = _check(f, theta, state, flight_mach, T_amb, p_amb)
     unknown = [c for c in components if c not in COMPONENTS]
     if unknown or not components:
@@ -320,6 +327,7 @@ def heidmann_fan_spectrum(f, theta, state: FanState, flight_mach, T_amb, p_amb, 
     out = np.zeros((theta.size, f.size))
     for lvl in level_db:
         out += P_REF**2 * 10.0 ** (lvl / 10.0)
+    continuous = out.copy() if with_continuous else None
     tones = []
     if "inlet_tones" in components:
         tones.append(base + inlet_tone_f1(mtr, md) + f2_tone
@@ -338,8 +346,21 @@ def heidmann_fan_spectrum(f, theta, state: FanState, flight_mach, T_amb, p_amb, 
     if "combination_tones" in components and mtr >= 1.0:
         lvl = (base + _directivity("heidmann_combination_tone_directivity.csv", theta)
                + (-5.0 if igv else 0.0))
-        out += P_REF**2 * 10.0 ** ((lvl[:, None] + combination_tone_db(mtr, f_e, bpf)) / 10.0)
-    return out
+        combination = P_REF**2 * 10.0 ** ((lvl[:, None] + combination_tone_db(mtr, f_e, bpf)) / 10.0)
+        out += combination
+        if continuous is not None:
+            continuous += combination
+    return out, continuous
+
+
+def heidmann_fan_spectra(f, theta, state: FanState, flight_mach, T_amb, p_amb, *,
+                         components=COMPONENTS, n_harmonics=10,
+                         broadband_revision="heidmann") -> tuple[np.ndarray, np.ndarray]:
+    """(:func:`heidmann_fan_spectrum`, the part of its ``components`` that are in
+    CONTINUOUS_COMPONENTS) from one evaluation [Pa^2], each of shape (n_theta, n_f): the
+    values of two calls, the second with only those components."""
+    return _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmonics,
+                      broadband_revision, True)
 
 
 def heidmann_fan_warnings(f, theta, state: FanState, flight_mach, T_amb, p_amb) -> list[str]:

@@ -233,17 +233,26 @@ def source_terms(names, f, source, jet, engine: EngineNoiseState | None,
                                                  engine.nozzle_design_Mach, m0, t0, p0)
             terms.append((k, None, fn))
         elif name == "fan":
-            from .heidmann_fan import CONTINUOUS_COMPONENTS, heidmann_fan_spectrum
+            from .heidmann_fan import heidmann_fan_spectra
 
             state = _fan_state(engine, fan_geometry or FanGeometry.f100())
 
-            def fn(theta, state=state):
-                return heidmann_fan_spectrum(f, theta, state, m0, t0, p0)
+            kept = {}
 
-            def broadband(theta, state=state):
-                return heidmann_fan_spectrum(f, theta, state, m0, t0, p0,
-                                             components=CONTINUOUS_COMPONENTS)
-            fn.smooth_spectrum = broadband   # the tones change band with emission angle
+            def parts(theta, state=state, kept=kept):
+                """(spectrum, its continuous part), kept for the same angles."""
+                theta = np.asarray(theta, dtype=float)
+                if not ("theta" in kept and np.array_equal(kept["theta"], theta)):
+                    kept["p2"] = heidmann_fan_spectra(f, theta, state, m0, t0, p0)
+                    kept["theta"] = theta.copy()
+                return kept["p2"]
+
+            def fn(theta):
+                return parts(theta)[0]
+
+            def continuous(theta):
+                return parts(theta)[1]
+            fn.smooth_spectrum = continuous   # the tones change band with emission angle
             terms.append((k, None, fn))
         elif name == "core":
             from .core_combustion import core_combustion_spectrum

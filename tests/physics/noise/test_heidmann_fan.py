@@ -125,6 +125,20 @@ def test_continuous_components_have_no_jumps_in_angle():
     assert steps["continuous"] < 0.01
 
 
+def test_spectra_are_the_spectrum_and_its_continuous_part():
+    """heidmann_fan_spectra: the spectrum and its CONTINUOUS_COMPONENTS part from one
+    evaluation, the values of the two separate calls to the bit (supersonic tip: combination
+    tones included)."""
+    theta = np.radians(np.linspace(0.0, 180.0, 37))
+    state = subsonic_fan(vane_count=25, tip_relative_mach=1.2)
+    total, continuous = hf.heidmann_fan_spectra(F_BANDS, theta, state, 0.3, 288.15, 101325.0)
+    np.testing.assert_array_equal(total, hf.heidmann_fan_spectrum(F_BANDS, theta, state, 0.3,
+                                                                  288.15, 101325.0))
+    np.testing.assert_array_equal(continuous, hf.heidmann_fan_spectrum(
+        F_BANDS, theta, state, 0.3, 288.15, 101325.0, components=hf.CONTINUOUS_COMPONENTS))
+    assert np.all(total >= continuous) and np.any(total > continuous)
+
+
 def test_cut_off_fundamental():
     """V = 45 > 2 B with M_t = 0.7 < 1.05 |1 - V/B| is cut off: fundamental 8 dB lower than with
     V = 25 (not cut off), second harmonic unchanged (Heidmann Fig. 8, ANOPP eq. 8; exact)."""
