@@ -72,6 +72,7 @@ import numpy as np
 
 from ..atmosphere import A0, GAMMA, R_AIR, RHO0
 from ..errors import ModelRangeError
+from .bands import band_edges
 from .source_tables import check_spectrum_arguments, finite_number, read_table
 
 SOURCE = "Heidmann fan noise"
@@ -240,8 +241,7 @@ def combination_tone_db(mtr, f_emitted, bpf) -> np.ndarray:
 def _tone_bands(f, tone_observed):
     """Band index (n_theta,) holding each tone frequency, -1 if none (edges f 10^(+-1/20));
     the lowest such band where two bands' edges overlap (by rounding)."""
-    lo = f * 10.0 ** -0.05
-    hi = f * 10.0 ** 0.05
+    lo, hi = band_edges(f)
     if f.size < 2 or not np.all(np.diff(f) > 0.0):   # unordered bands: test every band
         inside = (tone_observed[:, None] >= lo[None, :]) & (tone_observed[:, None] < hi[None, :])
         return np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
@@ -289,12 +289,12 @@ def heidmann_fan_spectrum(f, theta, state: FanState, flight_mach, T_amb, p_amb, 
     Heidmann, NASA TM X-71763 (1979), eqs. 4, 6, 8-10, 12, Figures 4-16; Zorumski 1982 sec. 8.1.
     """
     return _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmonics,
-                      broadband_revision, False)[0]
+                      broadband_revision)[0]
 
 
 def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmonics,
-               broadband_revision, with_continuous):
-    """(spectrum, its CONTINUOUS_COMPONENTS part or None) of :func:`heidmann_fan_spectrum`."""
+               broadband_revision):
+    """(spectrum, its CONTINUOUS_COMPONENTS part) of :func:`heidmann_fan_spectrum`."""
     f, theta, m0, t0, p0 = _check(f, theta, state, flight_mach, T_amb, p_amb)
     unknown = [c for c in components if c not in COMPONENTS]
     if unknown or not components:
@@ -327,7 +327,7 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
     out = np.zeros((theta.size, f.size))
     for lvl in level_db:
         out += P_REF**2 * 10.0 ** (lvl / 10.0)
-    continuous = out.copy() if with_continuous else None
+    continuous = out.copy()
     tones = []
     if "inlet_tones" in components:
         tones.append(base + inlet_tone_f1(mtr, md) + f2_tone
@@ -348,8 +348,7 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
                + (-5.0 if igv else 0.0))
         combination = P_REF**2 * 10.0 ** ((lvl[:, None] + combination_tone_db(mtr, f_e, bpf)) / 10.0)
         out += combination
-        if continuous is not None:
-            continuous += combination
+        continuous += combination
     return out, continuous
 
 
@@ -360,7 +359,7 @@ def heidmann_fan_spectra(f, theta, state: FanState, flight_mach, T_amb, p_amb, *
     CONTINUOUS_COMPONENTS) from one evaluation [Pa^2], each of shape (n_theta, n_f): the
     values of two calls, the second with only those components."""
     return _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmonics,
-                      broadband_revision, True)
+                      broadband_revision)
 
 
 def heidmann_fan_warnings(f, theta, state: FanState, flight_mach, T_amb, p_amb) -> list[str]:

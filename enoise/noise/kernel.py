@@ -679,6 +679,20 @@ def tabulate_source_terms(terms, n_sources: int, n_bands: int, n_theta: int = 36
                        smooth_power=smooth_power)
 
 
+def stack_source_terms(parts) -> SourceTerms:
+    """Several sources' tables as one: ``parts[k]`` (one source each, from
+    :func:`tabulate_source_terms` on the same angle nodes) becomes source k."""
+    smooth = None
+    if any(p.smooth_power is not None for p in parts):
+        smooth = np.concatenate([p.power if p.smooth_power is None else p.smooth_power
+                                 for p in parts])
+    return SourceTerms(theta0=parts[0].theta0, dtheta=parts[0].dtheta,
+                       power=np.concatenate([p.power for p in parts]),
+                       azimuth=tuple(c for p in parts for c in p.azimuth),
+                       source=tuple(k for k, p in enumerate(parts) for _ in p.azimuth),
+                       n_sources=len(parts), smooth_power=smooth)
+
+
 @dataclass(frozen=True)
 class SourceLevels:
     """Levels of several sources at a set of receivers for one emission step.

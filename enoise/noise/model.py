@@ -63,7 +63,8 @@ from .geometry import (body_x_axis, body_z_axis, check_source_state, emission_an
 from .kernel import (KERNELS, LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SourceTerms,
                      SpectrumFunction,
                      check_compiled_coverage, compiled_inputs, exact_source_levels,
-                     grid_source_levels, tabulate_propagation, tabulate_source_terms, term_table)
+                     grid_source_levels, stack_source_terms, tabulate_propagation,
+                     tabulate_source_terms, term_table)
 from .receivers import Observers, ReceiverGrid
 from .sources import (SOURCE_NAMES, AirframeState, EngineNoiseState, FanGeometry, method_inputs,
                       parse_sources, source_terms)
@@ -766,15 +767,7 @@ class NoiseModel:
             rebuilt = True
             self._source_cache[k] = (key, part) if key is not None else None
         if rebuilt or self._source_table_kept is None:
-            smooth = None
-            if any(r.smooth_power is not None for r in rows):
-                smooth = np.concatenate([r.power if r.smooth_power is None else r.smooth_power
-                                         for r in rows])
-            table_s = SourceTerms(theta0=rows[0].theta0, dtheta=rows[0].dtheta,
-                                  power=np.concatenate([r.power for r in rows]),
-                                  azimuth=tuple(c for r in rows for c in r.azimuth),
-                                  source=tuple(k for k, r in enumerate(rows) for _ in r.azimuth),
-                                  n_sources=n_s, smooth_power=smooth)
+            table_s = stack_source_terms(rows)
             self._source_table_kept = table_s
         else:
             table_s = self._source_table_kept

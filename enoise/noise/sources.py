@@ -189,6 +189,20 @@ def _need(names, engine, airframe):
         raise ModelRangeError("sources need " + " and ".join(missing))
 
 
+def _kept_for_angles(compute):
+    """``compute(theta)`` as a function of the emission angles that evaluates it once for
+    the same angles in a row (one method call serves several terms)."""
+    last = {}
+
+    def kept(theta):
+        theta = np.asarray(theta, dtype=float)
+        if not ("theta" in last and np.array_equal(last["theta"], theta)):
+            last["value"] = compute(theta)
+            last["theta"] = theta.copy()
+        return last["value"]
+    return kept
+
+
 def source_terms(names, f, source, jet, engine: EngineNoiseState | None,
                  airframe: AirframeState | None, *, jet_method: str = "stone",
                  fan_geometry: FanGeometry | None = None):
@@ -237,20 +251,13 @@ def source_terms(names, f, source, jet, engine: EngineNoiseState | None,
 
             state = _fan_state(engine, fan_geometry or FanGeometry.f100())
 
-            kept = {}
+            parts = _kept_for_angles(   # (spectrum, its continuous part)
+                lambda theta, state=state: heidmann_fan_spectra(f, theta, state, m0, t0, p0))
 
-            def parts(theta, state=state, kept=kept):
-                """(spectrum, its continuous part), kept for the same angles."""
-                theta = np.asarray(theta, dtype=float)
-                if not ("theta" in kept and np.array_equal(kept["theta"], theta)):
-                    kept["p2"] = heidmann_fan_spectra(f, theta, state, m0, t0, p0)
-                    kept["theta"] = theta.copy()
-                return kept["p2"]
-
-            def fn(theta):
+            def fn(theta, parts=parts):
                 return parts(theta)[0]
 
-            def continuous(theta):
+            def continuous(theta, parts=parts):
                 return parts(theta)[1]
             fn.smooth_spectrum = continuous   # the tones change band with emission angle
             terms.append((k, None, fn))
@@ -268,17 +275,10 @@ def source_terms(names, f, source, jet, engine: EngineNoiseState | None,
             geometry = f16_geometry()
             nodes = (-1.0, 0.0, 1.0)
             phis = tuple(math.acos(c) for c in nodes)
-            last = {}
-
-            def spectra(theta, phis=phis, last=last):
-                """The three azimuth nodes' spectra in one call, kept for the same angles."""
-                theta = np.asarray(theta, dtype=float)
-                if not ("theta" in last and last["theta"].shape == theta.shape
-                        and np.array_equal(last["theta"], theta)):
-                    last["p2"] = fink_airframe_spectra(f, theta, geometry, m0, t0, p0,
-                                                       airframe.flap, airframe.gear, phis)
-                    last["theta"] = theta.copy()
-                return last["p2"]
+            spectra = _kept_for_angles(   # the three azimuth nodes' spectra in one call
+                lambda theta, phis=phis: fink_airframe_spectra(f, theta, geometry, m0, t0, p0,
+                                                               airframe.flap, airframe.gear,
+                                                               phis))
 
             for i, c in enumerate(nodes):
                 def fn(theta, i=i):

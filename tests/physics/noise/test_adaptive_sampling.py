@@ -193,13 +193,14 @@ def test_angle_steps_follow_the_smooth_part_and_the_level_change_every_part():
     ``smooth_power`` the steps are the parabola's, sqrt(8 e / (2 a)) (exact, as
     test_angle_steps_of_a_parabolic_peak), not the jump's tenths of a degree; the level change
     dL comes from the full power (the jump moved to 100 deg: 1 dB, exact)."""
+    from enoise.noise.bands import third_octave_bands
     from enoise.noise.iec61672_1 import a_weighting
     from enoise.noise.sampling import StepSweep
 
     theta = np.linspace(0.0, np.pi, 361)
     d = theta[1] - theta[0]
     a, e = 1000.0, 0.05
-    f = 1000.0 * 10.0 ** (np.arange(-13, 11) / 10.0)
+    f = third_octave_bands()[0]
     weighting = a_weighting(f)
     smooth_db = -a * (theta - 2.0) ** 2
 

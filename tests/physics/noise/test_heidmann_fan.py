@@ -94,16 +94,14 @@ def test_tone_bands_are_the_first_band_holding_each_tone():
     """The band of each tone (searched in the ordered bands) is the first band whose edges
     f 10^(-1/20) .. f 10^(1/20) hold it, -1 for none: the same as testing every band, for
     tones spread over and beyond the bands (exact)."""
+    from enoise.noise.bands import band_edges
+
     tones = np.geomspace(30.0, 15000.0, 4001)
-    lo, hi = F_BANDS * 10.0 ** -0.05, F_BANDS * 10.0 ** 0.05
-    inside = (tones[:, None] >= lo[None, :]) & (tones[:, None] < hi[None, :])
-    expected = np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
-    np.testing.assert_array_equal(hf._tone_bands(F_BANDS, tones), expected)
-    shuffled = F_BANDS[::-1]   # unordered bands: every band tested
-    inside = (tones[:, None] >= shuffled[None, :] * 10.0 ** -0.05) & (
-        tones[:, None] < shuffled[None, :] * 10.0 ** 0.05)
-    np.testing.assert_array_equal(hf._tone_bands(shuffled, tones),
-                                  np.where(inside.any(axis=1), inside.argmax(axis=1), -1))
+    for bands in (F_BANDS, F_BANDS[::-1]):   # ordered, and unordered (every band tested)
+        lo, hi = band_edges(bands)
+        inside = (tones[:, None] >= lo[None, :]) & (tones[:, None] < hi[None, :])
+        np.testing.assert_array_equal(hf._tone_bands(bands, tones),
+                                      np.where(inside.any(axis=1), inside.argmax(axis=1), -1))
 
 
 def test_continuous_components_have_no_jumps_in_angle():
