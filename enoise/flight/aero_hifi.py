@@ -40,6 +40,11 @@ Valid range (ModelRangeError outside, no extrapolation): alpha -20..90 deg (-20.
 lef < 25 deg), beta -30..30 deg, elevator -25..25 deg, aileron -21.5..21.5 deg, rudder
 -30..30 deg, lef 0..25 deg, V_t > 0.  Sign conventions: Stevens & Lewis body axes (as the
 source).  Flap/gear increments from :mod:`enoise.flight.high_lift`.
+
+A call at one flight condition (the 6-DOF integrator's) runs the look-ups and the build-up
+compiled with Numba (:func:`_scalar_compiled`, about 2 us instead of about 30 us); arrays take
+the numpy path (:func:`_array`).  Both do the same arithmetic in the same order (equal to the
+bit, tests/physics/flight/test_aero_hifi.py).
 """
 
 from __future__ import annotations
@@ -49,10 +54,18 @@ from functools import lru_cache
 
 import numpy as np
 
+from numba import njit
+from numba.extending import register_jitable
+
+from ..compile_cache import register_module
 from ..errors import ModelRangeError
-from . import geometry
+from . import aero_lofi, geometry
 from .aero_lofi import AILERON_MAX_DEG, RUDDER_MAX_DEG, _add_high_lift, _check_ranges, is_scalar_call
 from .interpolation import Grid, load_table, stacked1, stacked2, stacked3
+
+# the compiled scalar path (_scalar_compiled) keeps its code in the project's compile cache;
+# it reads the build-up's constants from these modules
+register_module(__file__, depends_on=(geometry.__file__, aero_lofi.__file__))
 
 RAD2DEG = 180.0 / math.pi
 
@@ -130,6 +143,11 @@ class _Tables:
             arr = np.ascontiguousarray(arr)
             arr.setflags(write=False)
             self.stacks[name] = (arr, arr.tolist())
+        st = self.stacks
+        #: breakpoints and stacks in the order of _scalar_compiled's arguments
+        self.compiled = (tuple(np.asarray(g, dtype=float) for g in (ALPHA1, ALPHA2, BETA1, DH1, DH2))
+                         + tuple(st[n][0] for n in ("dh1", "dh2", "eta", "a12b", "a12", "a1b",
+                                                    "a1", "a2b", "a2")))
 
 
 @lru_cache(maxsize=1)
@@ -148,6 +166,7 @@ def _check_controls(da, dr, lef, V_t, scalar):
         raise ModelRangeError(f"lef outside 0..{LEF_MAX_DEG} deg")
 
 
+@register_jitable
 def _build_up(cx, cz, cm, eta, cn, cl, cy, dcy_r, dcn_r, dcl_r, dcy_a, dcn_a, dcl_a,
               cxq, cyr, cyp, czq, clr, clp, cmq, cnr, cnp, dcnb, dclb, dcm,
               dcx_l, dcz_l, dcm_l, dcy_l, dcn_l, dcl_l, dcy_al, dcn_al, dcl_al,
@@ -176,50 +195,122 @@ def _build_up(cx, cz, cm, eta, cn, cl, cy, dcy_r, dcn_r, dcl_r, dcy_a, dcn_a, dc
     return CX, CY, CZ, Cl, Cm, Cn
 
 def _scalar(alpha, beta, elevator, aileron, rudder, p, q, r, V_t, lef, xcg):
-    st = tables().stacks
-    a = alpha * RAD2DEG
-    bd = beta * RAD2DEG
-    de = elevator * RAD2DEG
-    da = aileron * RAD2DEG
-    dr = rudder * RAD2DEG
-    lef_deg = lef * RAD2DEG
+    """The coefficients at one flight condition (Python floats): the compiled look-up and
+    build-up (:func:`_scalar_compiled`); a condition outside the tables raises the
+    ModelRangeError that names it (:func:`_raise_range_error`)."""
+    out = _scalar_compiled(alpha * RAD2DEG, beta * RAD2DEG, elevator * RAD2DEG,
+                           aileron * RAD2DEG, rudder * RAD2DEG, p, q, r, V_t, lef * RAD2DEG,
+                           xcg, *tables().compiled)
+    if out[0]:
+        _raise_range_error(alpha * RAD2DEG, beta * RAD2DEG, elevator * RAD2DEG,
+                           aileron * RAD2DEG, rudder * RAD2DEG, V_t, lef * RAD2DEG)
+    return out[1:]
+
+
+def _raise_range_error(a, bd, de, da, dr, V_t, lef_deg):
+    """The ModelRangeError of a flight condition outside the tables (angles in degrees)."""
     _check_controls(da, dr, lef_deg, V_t, True)
+    ALPHA1_GRID.locate(a, "alpha [deg]")
+    BETA1_GRID.locate(bd, "beta [deg]")
+    DH1_GRID.locate(de, "elevator [deg]")
+    raise ModelRangeError(
+        f"alpha = {a:g} deg > 45 deg needs lef = 25 deg (LEF tables end at 45 deg), "
+        f"got lef = {lef_deg:g} deg")
+
+
+@njit(cache=True, fastmath=False)
+def _locate(points, x):
+    """(cell index, fraction) of x in increasing breakpoints, index -1 outside them (the
+    arithmetic of :meth:`~enoise.flight.interpolation.Grid.locate`)."""
+    n = points.size
+    if not (points[0] <= x <= points[n - 1]):
+        return -1, 0.0
+    i = np.searchsorted(points, x, side="right") - 1
+    if i > n - 2:
+        i = n - 2
+    return i, (x - points[i]) / (points[i + 1] - points[i])
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _lookup1(values, i, s, c):
+    """Component c of a linear look-up in a stack (n, K) (interpolation.stacked1's order)."""
+    a = values[i, c]
+    return a + s * (values[i + 1, c] - a)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _lookup2(values, i, s, j, t, c):
+    """Component c of a bilinear look-up in a stack (n, m, K) (interpolation.stacked2's order)."""
+    p00, p01 = values[i, j, c], values[i, j + 1, c]
+    p10, p11 = values[i + 1, j, c], values[i + 1, j + 1, c]
+    v0 = p00 + t * (p01 - p00)
+    v1 = p10 + t * (p11 - p10)
+    return v0 + s * (v1 - v0)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _lookup3(values, i, s, j, t, k, u, c):
+    """Component c of a trilinear look-up in a stack (n, m, l, K) (interpolation.stacked3's
+    order)."""
+    wa = values[i, j, k, c] + u * (values[i, j, k + 1, c] - values[i, j, k, c])
+    pa = wa + t * ((values[i, j + 1, k, c] + u * (values[i, j + 1, k + 1, c]
+                                                  - values[i, j + 1, k, c])) - wa)
+    wb = values[i + 1, j, k, c] + u * (values[i + 1, j, k + 1, c] - values[i + 1, j, k, c])
+    pb = wb + t * ((values[i + 1, j + 1, k, c] + u * (values[i + 1, j + 1, k + 1, c]
+                                                      - values[i + 1, j + 1, k, c])) - wb)
+    return pa + s * (pb - pa)
+
+
+@njit(cache=True, fastmath=False)
+def _scalar_compiled(a, bd, de, da, dr, p, q, r, V_t, lef_deg, xcg, alpha1, alpha2, beta1, dh1,
+                     dh2, t_dh1, t_dh2, t_eta, t_a12b, t_a12, t_a1b, t_a1, t_a2b, t_a2):
+    """(status, CX, CY, CZ, Cl, Cm, Cn) at one condition, angles in degrees: status 0, or 1
+    where a value lies outside the tables (the coefficients are then 0).  The look-ups and
+    the build-up (:func:`_build_up`) of the module docstring."""
+    bad = (1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if (not abs(da) <= AILERON_MAX_DEG or not abs(dr) <= RUDDER_MAX_DEG or not V_t > 0.0
+            or not (-1e-9 <= lef_deg <= LEF_MAX_DEG + 1e-9)):
+        return bad
     dlef = 1.0 - lef_deg / LEF_MAX_DEG
-    la1 = ALPHA1_GRID.locate(a, "alpha [deg]")
-    lb = BETA1_GRID.locate(bd, "beta [deg]")
-    ld1 = DH1_GRID.locate(de, "elevator [deg]")
-    ld2 = DH2_GRID.locate(de, "elevator [deg]")
-    cx, cz, cm = stacked3(*st["dh1"], la1, lb, ld1)
-    cn, cl = stacked3(*st["dh2"], la1, lb, ld2)
-    eta = stacked1(*st["eta"], ld1)[0]
-    if la1[0] < len(ALPHA2) - 1:
+    i, s = _locate(alpha1, a)
+    j, t = _locate(beta1, bd)
+    k1, u1 = _locate(dh1, de)
+    k2, u2 = _locate(dh2, de)
+    if i < 0 or j < 0 or k1 < 0 or k2 < 0:
+        return bad
+    cx = _lookup3(t_dh1, i, s, j, t, k1, u1, 0)
+    cz = _lookup3(t_dh1, i, s, j, t, k1, u1, 1)
+    cm = _lookup3(t_dh1, i, s, j, t, k1, u1, 2)
+    cn = _lookup3(t_dh2, i, s, j, t, k2, u2, 0)
+    cl = _lookup3(t_dh2, i, s, j, t, k2, u2, 1)
+    eta = _lookup1(t_eta, k1, u1, 0)
+    v2 = np.zeros(16)
+    v1 = np.zeros(21)
+    if i < alpha2.size - 1:
         # alpha in a cell of ALPHA2 (the alpha2 cell is the alpha1 cell): combined stacks
-        (cy, dcy_r, dcn_r, dcl_r, dcy_a, dcn_a, dcl_a, dcx_l, dcz_l, dcm_l, dcy_l, dcn_l, dcl_l,
-         dcy_al, dcn_al, dcl_al) = stacked2(*st["a12b"], la1, lb)
-        (cxq, cyr, cyp, czq, clr, clp, cmq, cnr, cnp, dcnb, dclb, dcm, dcxq_l, dcyr_l, dcyp_l,
-         dczq_l, dclr_l, dclp_l, dcmq_l, dcnr_l, dcnp_l) = stacked1(*st["a12"], la1)
-    elif a <= ALPHA_LEF_MAX_DEG:
-        cy, dcy_r, dcn_r, dcl_r, dcy_a, dcn_a, dcl_a = stacked2(*st["a1b"], la1, lb)
-        cxq, cyr, cyp, czq, clr, clp, cmq, cnr, cnp, dcnb, dclb, dcm = stacked1(*st["a1"], la1)
-        la2 = ALPHA2_GRID.locate(a)
-        (dcx_l, dcz_l, dcm_l, dcy_l, dcn_l, dcl_l,
-         dcy_al, dcn_al, dcl_al) = stacked2(*st["a2b"], la2, lb)
-        (dcxq_l, dcyr_l, dcyp_l, dczq_l, dclr_l, dclp_l,
-         dcmq_l, dcnr_l, dcnp_l) = stacked1(*st["a2"], la2)
+        for c in range(16):
+            v2[c] = _lookup2(t_a12b, i, s, j, t, c)
+        for c in range(21):
+            v1[c] = _lookup1(t_a12, i, s, c)
     else:
-        cy, dcy_r, dcn_r, dcl_r, dcy_a, dcn_a, dcl_a = stacked2(*st["a1b"], la1, lb)
-        cxq, cyr, cyp, czq, clr, clp, cmq, cnr, cnp, dcnb, dclb, dcm = stacked1(*st["a1"], la1)
-        if abs(dlef) > 1e-9:
-            raise ModelRangeError(
-                f"alpha = {a:g} deg > 45 deg needs lef = 25 deg (LEF tables end at 45 deg), "
-                f"got lef = {lef_deg:g} deg")
-        dcx_l = dcz_l = dcm_l = dcy_l = dcn_l = dcl_l = dcy_al = dcn_al = dcl_al = 0.0
-        dcxq_l = dcyr_l = dcyp_l = dczq_l = dclr_l = dclp_l = dcmq_l = dcnr_l = dcnp_l = 0.0
-    return _build_up(cx, cz, cm, eta, cn, cl, cy, dcy_r, dcn_r, dcl_r, dcy_a, dcn_a, dcl_a,
-                     cxq, cyr, cyp, czq, clr, clp, cmq, cnr, cnp, dcnb, dclb, dcm,
-                     dcx_l, dcz_l, dcm_l, dcy_l, dcn_l, dcl_l, dcy_al, dcn_al, dcl_al,
-                     dcxq_l, dcyr_l, dcyp_l, dczq_l, dclr_l, dclp_l, dcmq_l, dcnr_l, dcnp_l,
-                     dlef, da, dr, bd, p, q, r, V_t, xcg)
+        for c in range(7):
+            v2[c] = _lookup2(t_a1b, i, s, j, t, c)
+        for c in range(12):
+            v1[c] = _lookup1(t_a1, i, s, c)
+        if a <= ALPHA_LEF_MAX_DEG:
+            i2, s2 = _locate(alpha2, a)
+            for c in range(9):
+                v2[7 + c] = _lookup2(t_a2b, i2, s2, j, t, c)
+                v1[12 + c] = _lookup1(t_a2, i2, s2, c)
+        elif abs(dlef) > 1e-9:
+            return bad
+    CX, CY, CZ, Cl, Cm, Cn = _build_up(
+        cx, cz, cm, eta, cn, cl, v2[0], v2[1], v2[2], v2[3], v2[4], v2[5], v2[6],
+        v1[0], v1[1], v1[2], v1[3], v1[4], v1[5], v1[6], v1[7], v1[8], v1[9], v1[10], v1[11],
+        v2[7], v2[8], v2[9], v2[10], v2[11], v2[12], v2[13], v2[14], v2[15],
+        v1[12], v1[13], v1[14], v1[15], v1[16], v1[17], v1[18], v1[19], v1[20],
+        dlef, da, dr, bd, p, q, r, V_t, xcg)
+    return 0, CX, CY, CZ, Cl, Cm, Cn
 
 
 def _array(alpha, beta, elevator, aileron, rudder, p, q, r, V_t, lef, xcg):

@@ -27,7 +27,7 @@ on (enoise.noise.model, comment "Concurrency").
 Compile cache.  The functions are compiled on first use and cached on disk
 (``cache=True``).  numba's own cache locators key the cache on the source file's folder,
 which changes with every extraction of an FMU (and is read-only in an installed FMU), so
-this module registers :class:`_ContentCacheLocator` for itself only: the cache lives under
+this module registers itself with :func:`enoise.compile_cache.register_module`: the cache lives under
 :func:`enoise.compile_cache.cache_root` (``$ENOISE_NUMBA_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/enoise/numba``), in a subfolder named by the SHA-256 of this file's
 content, and never in the package folder.  A source change thus gets a new cache, an unchanged source
@@ -37,7 +37,6 @@ apply (recompilation in every process).
 
 from __future__ import annotations
 
-import hashlib
 import math
 import os
 
@@ -50,9 +49,8 @@ import numpy as np
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from numba import njit, prange  # noqa: E402
-from numba.core import caching as _caching
 
-from ..compile_cache import cache_root
+from ..compile_cache import module_cache_dir, register_module
 
 #: Receivers per chunk (the step's maxima are reduced per chunk, then over chunks in order).
 CHUNK = 2048
@@ -62,32 +60,10 @@ NO_AZIMUTH = 2.0
 
 def cache_dir() -> str:
     """Folder of this module's compile cache (module docstring), not created here."""
-    with open(__file__, "rb") as fh:
-        digest = hashlib.sha256(fh.read()).hexdigest()[:16]
-    return os.path.join(cache_root(), f"compiled-{digest}")
+    return module_cache_dir(__file__)
 
 
-class _ContentCacheLocator(_caching._SourceFileBackedLocatorMixin, _caching._CacheLocator):
-    """numba cache locator of this module's functions: the cache folder depends on the file's
-    content, not on where the file lies (module docstring)."""
-
-    def __init__(self, py_func, py_file):
-        self._py_file = py_file
-        self._lineno = py_func.__code__.co_firstlineno
-        self._cache_path = cache_dir()
-
-    def get_cache_path(self):
-        return self._cache_path
-
-    @classmethod
-    def from_function(cls, py_func, py_file):
-        if os.path.abspath(py_file) != os.path.abspath(__file__):
-            return None
-        return super().from_function(py_func, py_file)
-
-
-if _ContentCacheLocator not in _caching.CacheImpl._locator_classes:
-    _caching.CacheImpl._locator_classes.insert(0, _ContentCacheLocator)
+register_module(__file__)
 
 
 @njit(cache=True, fastmath=False)

@@ -177,8 +177,8 @@ def test_ranges():
 
 
 def test_scalar_path_equals_vectorised_path_exactly():
-    """The scalar path (combined alpha1/alpha2 stacks below 45 deg, separate at and above 45
-    deg) equals the vectorised path (separate stacks) - the same per-component arithmetic, so
+    """The scalar path (compiled; combined alpha1/alpha2 stacks below 45 deg, separate at and
+    above 45 deg) equals the vectorised path (separate stacks) - the same per-component arithmetic, so
     to 1e-14 relative (bit-identical here) - at alpha -20..90 deg including the breakpoints
     40, 45, 50 deg (lef 25 deg from 45 deg up)."""
     alphas = np.concatenate((np.linspace(-20.0, 90.0, 67), [40.0, 45.0, 50.0])) * D

@@ -138,12 +138,14 @@ def test_bad_kernel_named_with_allowed_values():
 _CHILD = textwrap.dedent("""
     import json, sys
     import numpy as np
+    from enoise.flight import aero_hifi
     from enoise.noise import compiled, kernel
     from tests_child_setup import run
     run(kernel)
-    stats = {name: [len(getattr(compiled, name).stats.cache_hits),
-                    len(getattr(compiled, name).stats.cache_misses)]
-             for name in ("source_levels",)}
+    aero_hifi.coefficients(0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 100.0, 0.1)
+    stats = {name: [len(f.stats.cache_hits), len(f.stats.cache_misses)]
+             for name, f in (("source_levels", compiled.source_levels),
+                             ("aero", aero_hifi._scalar_compiled))}
     print(json.dumps({"file": compiled.__file__, "cache": compiled.cache_dir(), "stats": stats}))
 """)
 
@@ -170,7 +172,7 @@ def _files(root: Path) -> set:
 
 def test_compile_cache_outside_a_read_only_package(tmp_path):
     """The package copied to two fresh folders, made read-only (as an extracted FMU without
-    write access): the first process compiles and writes its cache only into the cache folder
+    write access); the noise kernel and the flight model's compiled aerodynamics: the first process compiles and writes its cache only into the cache folder
     ($ENOISE_NUMBA_CACHE_DIR/...), nothing into the package; the second, from the other
     folder, loads from that cache (cache hits, no compilation)."""
     repo = Path(__file__).resolve().parents[3]
@@ -201,5 +203,6 @@ def test_compile_cache_outside_a_read_only_package(tmp_path):
     first, second = outs
     assert first["cache"] == second["cache"] and first["cache"].startswith(str(cache))
     assert any(p.suffix == ".nbi" for p in Path(first["cache"]).iterdir())
-    hits, misses = second["stats"]["source_levels"]
-    assert hits >= 1 and misses == 0, second["stats"]
+    for name in ("source_levels", "aero"):
+        hits, misses = second["stats"][name]
+        assert hits >= 1 and misses == 0, second["stats"]
