@@ -42,10 +42,9 @@ lef < 25 deg), beta -30..30 deg, elevator -25..25 deg, aileron -21.5..21.5 deg, 
 source).  Flap/gear increments from :mod:`enoise.flight.high_lift`.
 
 A call at one flight condition (the 6-DOF integrator's) runs the look-ups and the build-up
-compiled with Numba (:func:`_scalar_compiled`; a call of :func:`coefficients` about 4 us instead
-of 13 us); arrays take
-the numpy path (:func:`_array`).  Both do the same arithmetic in the same order (equal to the
-bit, tests/physics/flight/test_aero_hifi.py).
+compiled with Numba (:func:`_scalar_compiled`; a call of :func:`coefficients` about 4 us
+instead of 13 us); arrays take the numpy path (:func:`_array`).  Both do the same arithmetic
+in the same order (equal to the bit, tests/physics/flight/test_aero_hifi.py).
 """
 
 from __future__ import annotations
