@@ -110,7 +110,9 @@ def directivity(theta) -> np.ndarray:
 def spectral_function(f_emitted) -> np.ndarray:
     """S(f_e/f_p) per 1/3-octave band [-] (Zorumski Table III / ARP876E Table 17), end rows held."""
     _, s = read_table("core_noise", "sae_arp876_core_spectrum.csv")
-    return 10.0 ** np.interp(np.log10(np.asarray(f_emitted) / PEAK_FREQUENCY), s[:, 0], s[:, 1])
+    # 10^x as exp(x ln 10) (equal to rounding; several times faster over an array)
+    return np.exp(np.interp(np.log10(np.asarray(f_emitted) / PEAK_FREQUENCY), s[:, 0], s[:, 1])
+                  * math.log(10.0))
 
 
 def core_combustion_spectrum(f, theta, state: CombustorState, flight_mach, T_amb, p_amb) -> np.ndarray:

@@ -143,10 +143,19 @@ def _check(f, theta, geometry, flight_mach, T_amb, p_amb, flap_deflection, gear,
 
 
 def _trailing_edge(S, delta_wing):
+    """F of trailing-edge noise (module docstring, Zorumski sec. 8.8): 0.613 x^4 (x^1.5 + 0.5)^-4
+    (0.485 x^4 (x^1.35 + 0.5)^-4 for a delta wing), x = 10 S; the integer powers as products
+    (a power over the (theta, f) array takes about ten times as long)."""
     x = 10.0 * S
+    x2 = x * x
     if delta_wing:
-        return 0.485 * x**4 * (x**1.35 + 0.5) ** -4
-    return 0.613 * x**4 * (x**1.5 + 0.5) ** -4
+        y = x**1.35 + 0.5
+        c = 0.485
+    else:
+        y = x * np.sqrt(x) + 0.5
+        c = 0.613
+    y2 = y * y
+    return c * (x2 * x2) / (y2 * y2)
 
 
 def flap_spectrum(S, slots):
@@ -242,9 +251,9 @@ def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_a
         d_star = trailing_edge_thickness(area, span, m0, t0, p0)  # delta/b_x
         power = k_te * m0**5 * d_star * (span / bw) ** 2
         S = f_e * d_star * span / (m0 * c0)
-        shape = _trailing_edge(S, delta)
+        shape = (scale * power) * _trailing_edge(S, delta)
         for out, phi in zip(outs, phis):
-            out += scale * power * (4.0 * azimuth(phi) * cos_half2)[:, None] * shape
+            out += (4.0 * azimuth(phi) * cos_half2)[:, None] * shape
     if "flaps" in components and flap > 0.0:
         k = 2.787e-4 if geometry.flap_slots < 3 else 3.509e-4
         power = k * m0**6 * geometry.flap_area / bw**2 * math.sin(flap) ** 2

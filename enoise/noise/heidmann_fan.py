@@ -77,6 +77,8 @@ from .source_tables import check_spectrum_arguments, finite_number, read_table
 
 SOURCE = "Heidmann fan noise"
 P_REF = 20e-6
+#: ln(10)/10: 10^(L/10) = exp(L LN10_10)
+LN10_10 = math.log(10.0) / 10.0
 COMPONENTS = ("inlet_broadband", "discharge_broadband", "inlet_tones", "discharge_tones",
               "combination_tones")
 #: The components whose band levels are continuous in emission angle: the broadband and the
@@ -226,6 +228,12 @@ def broadband_spectrum_db(f_emitted, bpf) -> np.ndarray:
 
 def combination_tone_db(mtr, f_emitted, bpf) -> np.ndarray:
     """Sum over k = 1..3 of 10^((F1_k(M_tr) + F3_k(f_e/f_b))/10), as a level [dB] (Fig. 14, 15A)."""
+    return 10.0 * np.log10(_combination_tone_power(mtr, f_emitted, bpf))
+
+
+def _combination_tone_power(mtr, f_emitted, bpf) -> np.ndarray:
+    """The sum of :func:`combination_tone_db` as a power ratio [-] (10^(x/10) as
+    exp(x ln(10)/10), several times faster than numpy's power over an array)."""
     _, c = read_table("fan_noise", "heidmann_combination_tone_coefficients.csv")
     x = np.asarray(f_emitted) / bpf
     total = np.zeros_like(x)
@@ -234,24 +242,26 @@ def combination_tone_db(mtr, f_emitted, bpf) -> np.ndarray:
     for k, m_break, s1, o1, s2, o2, s3, o3, s4, o4 in c:
         f1 = s1 * lm + o1 if mtr < m_break else s2 * lm + o2
         f3 = np.where(x <= 1.0 / 2.0**k, s4 * lx + o4, s3 * lx + o3)
-        total += 10.0 ** ((f1 + f3) / 10.0)
-    return 10.0 * np.log10(total)
+        total += np.exp((f1 + f3) * LN10_10)
+    return total
 
 
 def _tone_bands(f, tone_observed):
-    """Band index (n_theta,) holding each tone frequency, -1 if none (edges f 10^(+-1/20));
-    the lowest such band where two bands' edges overlap (by rounding)."""
+    """Band index (same shape as ``tone_observed``) holding each tone frequency, -1 if none
+    (edges f 10^(+-1/20)); the lowest such band where two bands' edges overlap (by rounding)."""
     lo, hi = band_edges(f)
+    tones = np.asarray(tone_observed, dtype=float)
     if f.size < 2 or not np.all(np.diff(f) > 0.0):   # unordered bands: test every band
-        inside = (tone_observed[:, None] >= lo[None, :]) & (tone_observed[:, None] < hi[None, :])
-        return np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
+        flat = tones.ravel()
+        inside = (flat[:, None] >= lo[None, :]) & (flat[:, None] < hi[None, :])
+        return np.where(inside.any(axis=1), inside.argmax(axis=1), -1).reshape(tones.shape)
     # ordered bands: only the last band starting at or below the tone and the one before it
     # can hold it (a band's edges span a factor 10^0.1, the centres at least about as much)
-    k = np.searchsorted(lo, tone_observed, side="right") - 1
+    k = np.searchsorted(lo, tones, side="right") - 1
     below = np.maximum(k - 1, 0)
     at = np.maximum(k, 0)
-    in_below = (k >= 1) & (tone_observed >= lo[below]) & (tone_observed < hi[below])
-    in_at = (k >= 0) & (tone_observed < hi[at])
+    in_below = (k >= 1) & (tones >= lo[below]) & (tones < hi[below])
+    in_at = (k >= 0) & (tones < hi[at])
     return np.where(in_below, below, np.where(in_at, at, -1))
 
 
@@ -314,39 +324,40 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
     f2_bb = 0.0 if broadband_revision == "geae" else -5.0 * math.log10(state.rotor_stator_spacing / 300.0)
     f2_bb_discharge = -5.0 * math.log10(state.rotor_stator_spacing / 300.0)
     f2_tone = -10.0 * math.log10(state.rotor_stator_spacing / 300.0)
-    level_db = []  # (n_theta, n_f) arrays of band levels [dB]
-    spectrum_bb = broadband_spectrum_db(f_e, bpf)
+    # levels [dB] -> power ratios as exp(L ln(10)/10) (several times faster than 10^(L/10))
+    broadband = np.zeros(theta.size)   # sum of the broadband components' 10^(L_c(theta)/10)
     if "inlet_broadband" in components:
         lvl = (base + inlet_broadband_f1(mtr, md, broadband_revision) + f2_bb
                + _directivity("heidmann_inlet_broadband_directivity.csv", theta))
-        level_db.append(lvl[:, None] + spectrum_bb)
+        broadband += np.exp(lvl * LN10_10)
     if "discharge_broadband" in components:
         lvl = (base + discharge_broadband_f1(mtr, md, broadband_revision) + f2_bb_discharge
                + _directivity("heidmann_discharge_broadband_directivity.csv", theta) + (3.0 if igv else 0.0))
-        level_db.append(lvl[:, None] + spectrum_bb)
-    out = np.zeros((theta.size, f.size))
-    for lvl in level_db:
-        out += P_REF**2 * 10.0 ** (lvl / 10.0)
+        broadband += np.exp(lvl * LN10_10)
+    out = (P_REF**2 * broadband)[:, None] * np.exp(broadband_spectrum_db(f_e, bpf) * LN10_10)
     continuous = out.copy()
-    tones = []
+    tones = []   # P_ref^2 10^(L(theta)/10) of each tone kind
     if "inlet_tones" in components:
-        tones.append(base + inlet_tone_f1(mtr, md) + f2_tone
-                     + _directivity("heidmann_inlet_tone_directivity.csv", theta))
+        tones.append(P_REF**2 * np.exp((base + inlet_tone_f1(mtr, md) + f2_tone
+                                        + _directivity("heidmann_inlet_tone_directivity.csv", theta))
+                                       * LN10_10))
     if "discharge_tones" in components:
-        tones.append(base + discharge_tone_f1(mtr, md) + f2_tone
-                     + _directivity("heidmann_discharge_tone_directivity.csv", theta) + (6.0 if igv else 0.0))
+        tones.append(P_REF**2 * np.exp((base + discharge_tone_f1(mtr, md) + f2_tone
+                                        + _directivity("heidmann_discharge_tone_directivity.csv", theta)
+                                        + (6.0 if igv else 0.0)) * LN10_10))
     cut = is_cut_off(state)
     rows = np.arange(theta.size)
-    for h in range(1, n_h + 1):
-        band = _tone_bands(f, h * bpf / doppler)
+    harmonics = np.arange(1, n_h + 1)
+    bands = _tone_bands(f, (harmonics * bpf)[:, None] / doppler[None, :])   # (n_h, n_theta)
+    for h, band in zip(harmonics, bands):
         ok = band >= 0
-        for lvl in tones:
-            power = P_REF**2 * 10.0 ** ((lvl - harmonic_fall_off(h, cut, igv)) / 10.0)
-            np.add.at(out, (rows[ok], band[ok]), power[ok])
+        fall_off = math.exp(-harmonic_fall_off(int(h), cut, igv) * LN10_10)
+        for power in tones:
+            np.add.at(out, (rows[ok], band[ok]), power[ok] * fall_off)
     if "combination_tones" in components and mtr >= 1.0:
         lvl = (base + _directivity("heidmann_combination_tone_directivity.csv", theta)
                + (-5.0 if igv else 0.0))
-        combination = P_REF**2 * 10.0 ** ((lvl[:, None] + combination_tone_db(mtr, f_e, bpf)) / 10.0)
+        combination = (P_REF**2 * np.exp(lvl * LN10_10))[:, None] * _combination_tone_power(mtr, f_e, bpf)
         out += combination
         continuous += combination
     return out, continuous

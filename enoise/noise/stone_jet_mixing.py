@@ -98,6 +98,7 @@ range as the nearest published one.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -222,16 +223,33 @@ def uncorrected_overall_level(component: StoneComponent, velocity_ratio):
     return component.level_constant + 10.0 * np.log10(x**N / (1.0 + component.saturation * x ** (N - 3.0)))
 
 
-def _bilinear(table: SpectrumTable, log_s: np.ndarray, theta_eff_deg: np.ndarray) -> np.ndarray:
-    """Bilinear interpolation of T_c in (log10 S, theta'); log_s (n, m), theta_eff (n,)."""
-    xs, ys, z = table.log_s, table.theta_eff_deg, table.level
+def _bilinear(table: SpectrumTable, log_s: np.ndarray, theta_eff_deg: np.ndarray,
+              cell=None) -> np.ndarray:
+    """Bilinear interpolation of T_c in (log10 S, theta'); log_s (n, m), theta_eff (n,).
+    ``cell``: :func:`_bilinear_cell` of these points on the table's grid, when known."""
+    k, u, v = cell if cell is not None else _bilinear_cell(table, log_s, theta_eff_deg)
+    z = table.level.ravel()
+    ny = table.level.shape[1]
+    one_u, one_v = 1 - u, 1 - v
+    return (one_u * one_v * z[k] + u * one_v * z[k + ny]
+            + one_u * v * z[k + 1] + u * v * z[k + ny + 1])
+
+
+def _same_grid(a: SpectrumTable, b: SpectrumTable) -> bool:
+    """True when two Stone tables have the same (log10 S, theta') breakpoints."""
+    return (a is b or (np.array_equal(a.log_s, b.log_s)
+                       and np.array_equal(a.theta_eff_deg, b.theta_eff_deg)))
+
+
+def _bilinear_cell(table: SpectrumTable, log_s: np.ndarray, theta_eff_deg: np.ndarray):
+    """(flat index of the lower corner in ``table.level``, fraction in log10 S, fraction in
+    theta' as a column) of the points' cells: shared by tables on the same grid."""
+    xs, ys = table.log_s, table.theta_eff_deg
     i = np.clip(np.searchsorted(xs, log_s, side="right") - 1, 0, xs.size - 2)
     u = (log_s - xs[i]) / (xs[i + 1] - xs[i])
     j = np.clip(np.searchsorted(ys, theta_eff_deg, side="right") - 1, 0, ys.size - 2)
     v = ((theta_eff_deg - ys[j]) / (ys[j + 1] - ys[j]))[:, None]
-    jj = j[:, None]
-    return ((1 - u) * (1 - v) * z[i, jj] + u * (1 - v) * z[i + 1, jj]
-            + (1 - u) * v * z[i, jj + 1] + u * v * z[i + 1, jj + 1])
+    return i * ys.size + j[:, None], u, v
 
 
 @dataclass(frozen=True)
@@ -286,8 +304,9 @@ def stone_state(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T_am
 
 def component_band_levels(component: StoneComponent, state: StoneState, theta, jet_density,
                           jet_area, flight_mach, rho_amb, c_amb, distance=1.0,
-                          flight_effect="relative_velocity") -> np.ndarray:
-    """SPL_c of (S1) [dB re 20 uPa], shape (len(theta), len(f))."""
+                          flight_effect="relative_velocity", cell=None) -> np.ndarray:
+    """SPL_c of (S1) [dB re 20 uPa], shape (len(theta), len(f)); ``cell`` as in
+    :func:`_bilinear` (the component tables share one grid)."""
     theta = np.asarray(theta, dtype=float)
     table = load_table(component.table)
     mach_for_mc = flight_mach if flight_effect == "relative_velocity" else 0.0
@@ -297,7 +316,7 @@ def component_band_levels(component: StoneComponent, state: StoneState, theta, j
              + 10.0 * np.log10(jet_area / distance**2)
              + 10.0 * state.omega * np.log10(jet_density / rho_amb)
              + convective_amplification_db(Mc, theta))
-    return level[:, None] + _bilinear(table, state.log_s, state.theta_eff_deg)
+    return level[:, None] + _bilinear(table, state.log_s, state.theta_eff_deg, cell)
 
 
 def stone_mean_square_pressure(f, theta, jet_velocity, jet_T_total, jet_density, jet_area,
@@ -338,10 +357,14 @@ def stone_mean_square_pressure(f, theta, jet_velocity, jet_T_total, jet_density,
     state = stone_state(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T_amb, c_amb,
                         flight_effect)
     total = np.zeros(state.log_s.shape)
+    tables = [load_table(COMPONENTS[name].table) for name in components]
+    cell = None
+    if all(_same_grid(t, tables[0]) for t in tables):
+        cell = _bilinear_cell(tables[0], state.log_s, state.theta_eff_deg)
     for name in components:
         spl = component_band_levels(COMPONENTS[name], state, theta, jet_density, jet_area,
-                                    flight_mach, rho_amb, c_amb, distance, flight_effect)
-        total += P_REF**2 * 10.0 ** (spl / 10.0)
+                                    flight_mach, rho_amb, c_amb, distance, flight_effect, cell)
+        total += P_REF**2 * np.exp(spl * (math.log(10.0) / 10.0))   # 10^(spl/10), faster
     if flight_effect == "sae_arp876":
         from .sae_arp876 import forward_velocity_index
         vr = state.jet_velocity_ratio
