@@ -132,6 +132,9 @@ def cmd_run(args) -> int:
             result_dir = Path(args.result_dir)
         progress = None if args.progress is None else args.progress
         cluster = _cluster(args)
+        worker = None
+        if len(cases) == 1 and cluster is None and args.report and args.plots:
+            worker = _figure_worker()
         try:
             if len(cases) == 1 and cluster is None:
                 results = [(cases[0][0], simulate(cases[0][1], result_dir, progress=progress))]
@@ -148,6 +151,8 @@ def cmd_run(args) -> int:
                 results = list(zip([label for label, _ in cases], res))
         except ScenarioError as exc:
             _print_problems(f"{path} is invalid", exc.problems)
+            if worker is not None:
+                worker.close()
             return EXIT_BAD_INPUT
     code = EXIT_DONE
     for label, r in results:
@@ -163,7 +168,11 @@ def cmd_run(args) -> int:
         elif r.status != "done":
             code = EXIT_FAILED if code != EXIT_BAD_INPUT else code
         if args.report and r.result_dir is not None and r.status in ("done", "failed", "interrupted"):
-            _report(label, r.result_dir, figures=args.plots, verbose=len(results) == 1)
+            _report(label, r.result_dir, figures=args.plots, verbose=len(results) == 1,
+                    worker=worker)
+            worker = None
+    if worker is not None:
+        worker.close()
     if args.report and len(results) > 1:
         _compare_sweep(result_dir, [r.result_dir for _, r in results if r.result_dir is not None],
                        [label for label, r in results if r.result_dir is not None], figure=args.plots)
@@ -196,15 +205,30 @@ def _add_progress_options(parser, what: str) -> None:
     g.add_argument("--no-progress", dest="progress", action="store_false")
 
 
-def _report(label: str, result_dir: Path, figures: bool, verbose: bool) -> None:
+def _figure_worker():
+    """A figure process started now, so that its imports overlap the run
+    (enoise.post.figures.FigureWorker), or None with one CPU core."""
+    import os
+
+    if (os.cpu_count() or 1) < 2:
+        return None
+    from enoise.post.figures import FigureWorker
+
+    return FigureWorker()
+
+
+def _report(label: str, result_dir: Path, figures: bool, verbose: bool, worker=None) -> None:
     """The report of one result folder (enoise.post.report); a report problem never fails the
-    run: it is printed and the run's exit code stands."""
+    run: it is printed and the run's exit code stands.  ``worker``: a figure process started
+    before the run (_figure_worker), used or closed by the report."""
     try:
         from enoise.post.report import write_report
 
-        rep = write_report(Path(result_dir), figures=figures)
+        rep = write_report(Path(result_dir), figures=figures, worker=worker)
     except Exception as exc:  # noqa: BLE001 - the results are written; report and go on
         print(f"{label}: the report of {result_dir} failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        if worker is not None:
+            worker.close()
         return
     if verbose and rep.text:
         print(rep.text)

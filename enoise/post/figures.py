@@ -515,21 +515,41 @@ def _draw_in_worker(result_dir: str, out: str, names) -> tuple[dict[str, list[Pa
     return _draw(load_result(Path(result_dir)), Path(out), names, problems), problems
 
 
+def _warm_up() -> None:
+    """FigureWorker's first task: the imports and matplotlib's set-up of a figure process."""
+    _pyplot().close(_pyplot().figure())
+
+
 class FigureWorker:
     """WORKER_FIGURES of a result folder drawn in a second process (``spawn``, so nothing of
-    this process's threads is inherited), started as early as possible and collected by
-    :func:`draw_figures`: with two cores the report takes the time of the larger half.  Where
-    no process can be started, or it fails, the figures are drawn here instead (same files)."""
+    this process's threads is inherited) while :func:`draw_figures` draws the others here:
+    with two cores the report takes the time of the larger half.  The process may be started
+    before the result exists (``result_dir`` None: it imports and sets up matplotlib while a
+    run goes on) and given the folder later (:meth:`submit`).  Where no process can be
+    started, or it fails, the figures are drawn here instead (same files)."""
 
-    def __init__(self, result_dir: Path, out_dir: Path | None = None):
+    def __init__(self, result_dir: Path | None = None, out_dir: Path | None = None):
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        self.out = Path(out_dir) if out_dir is not None else Path(result_dir)
-        self.out.mkdir(parents=True, exist_ok=True)
+        self.out = None
         self._pool = self._future = None
         try:
             self._pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
+            self._pool.submit(_warm_up)
+        except (OSError, RuntimeError):
+            self.close()
+        if result_dir is not None:
+            self.submit(result_dir, out_dir)
+
+    def submit(self, result_dir: Path, out_dir: Path | None = None) -> None:
+        """Start drawing the WORKER_FIGURES of ``result_dir`` into ``out_dir`` (default the
+        result folder)."""
+        self.out = Path(out_dir) if out_dir is not None else Path(result_dir)
+        self.out.mkdir(parents=True, exist_ok=True)
+        if self._pool is None:
+            return
+        try:
             self._future = self._pool.submit(_draw_in_worker, str(result_dir), str(self.out),
                                              WORKER_FIGURES)
         except (OSError, RuntimeError):
@@ -573,13 +593,16 @@ def draw_figures(res: ResultFolder, out_dir: Path | None = None, problems: list[
     ``problems`` list, a figure that fails is reported there (name and error) and the others
     are still drawn; without it the error propagates.  ``worker``: a :class:`FigureWorker`
     already started for this folder, True to start one here, None (default) to start one
-    when :meth:`FigureWorker.worthwhile`, False to draw everything in this process."""
+    when :meth:`FigureWorker.worthwhile`, False to draw everything in this process; a worker
+    started without a folder is given this one."""
     out = Path(out_dir) if out_dir is not None else res.path
     out.mkdir(parents=True, exist_ok=True)
     if worker is None:
         worker = FigureWorker.worthwhile(res)
     if worker is True:
         worker = FigureWorker(res.path, out)
+    elif worker and worker.out is None:
+        worker.submit(res.path, out)
     names = [name for name, _ in FIGURES]
     here = [n for n in names if not worker or n not in WORKER_FIGURES]
     written = _draw(res, out, here, problems)

@@ -26,18 +26,23 @@ class Report:
     problems: list[str] = field(default_factory=list)
 
 
-def write_report(result_dir: Path | str, figures: bool = True) -> Report:
-    """Write the report of a result folder (module docstring); ``figures=False`` skips the PNGs."""
+def write_report(result_dir: Path | str, figures: bool = True, worker=None) -> Report:
+    """Write the report of a result folder (module docstring); ``figures=False`` skips the PNGs.
+    ``worker``: a :class:`~.figures.FigureWorker` started earlier without a folder (e.g. while
+    the run went on), given this folder where a second process is worthwhile, else closed."""
     from .summary import build_summary, format_summary, write_receiver_lines, write_summary
 
     res = load_result(result_dir)
     rep = Report(res.path)
-    worker = None
     if figures:
         from .figures import FigureWorker
 
         if FigureWorker.worthwhile(res):   # its figures drawn while this one writes the rest
-            worker = FigureWorker(res.path)
+            worker = worker or FigureWorker()
+            worker.submit(res.path)
+    if worker is not None and worker.out is None:
+        worker.close()
+        worker = None
     summary = None
     try:
         summary = build_summary(res)

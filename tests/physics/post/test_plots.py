@@ -85,8 +85,9 @@ def test_source_figures_and_shares(tmp_path):
 
 def test_source_figures_drawn_by_the_worker_process_equal_those_drawn_here(tmp_path, monkeypatch):
     """The noise-source figures come from a second process (FigureWorker) when the result has
-    several sources; drawn here instead (worker=False), or here because no process can be
-    started, they are the same files, byte for byte (matplotlib's Agg output is deterministic)."""
+    several sources; drawn by a worker started before the result existed, here instead
+    (worker=False), or here because no process can be started, they are the same files, byte
+    for byte (matplotlib's Agg output is deterministic)."""
     import concurrent.futures
     import os
 
@@ -97,6 +98,8 @@ def test_source_figures_drawn_by_the_worker_process_equal_those_drawn_here(tmp_p
     assert FigureWorker.worthwhile(res) == ((os.cpu_count() or 1) > 1)
     by_worker = draw_figures(res, tmp_path / "worker", worker=True)
     here = draw_figures(res, tmp_path / "here", worker=False)
+    # a worker started before the result existed (as `enoise run` starts it), given it later
+    prestarted = draw_figures(res, tmp_path / "prestarted", worker=FigureWorker())
 
     def refuse(*args, **kwargs):
         raise OSError("no process can be started here")
@@ -104,7 +107,8 @@ def test_source_figures_drawn_by_the_worker_process_equal_those_drawn_here(tmp_p
     monkeypatch.setattr(concurrent.futures, "ProcessPoolExecutor", refuse)
     fallback = draw_figures(res, tmp_path / "fallback", worker=True)
     names = [p.name for p in here]
-    assert [p.name for p in by_worker] == names == [p.name for p in fallback]
+    assert ([p.name for p in by_worker] == names == [p.name for p in fallback]
+            == [p.name for p in prestarted])
     assert sum(n.startswith("sources_obs") for n in names) == 3
-    for a, b, c in zip(by_worker, here, fallback):
-        assert a.read_bytes() == b.read_bytes() == c.read_bytes(), a.name
+    for a, b, c, d in zip(by_worker, here, fallback, prestarted):
+        assert a.read_bytes() == b.read_bytes() == c.read_bytes() == d.read_bytes(), a.name
