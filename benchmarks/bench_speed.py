@@ -160,7 +160,9 @@ def main(argv=None) -> int:
     evals = noise["grid_evaluations"]
     noise_s = s["totals"].get("noise", float("nan"))
     print(f"4. grid receiver evaluations at 50 m: {evals / 1e6:.1f} M = "
-          f"{100 * noise['grid_evaluation_share']:.1f} % of every receiver in every step; "
+          f"{100 * noise['grid_evaluation_share']:.1f} % of every receiver in every 0.1 s step "
+          f"({noise['steps']} emission steps for {noise['communication_steps']} noise "
+          f"communication steps); "
           f"{evals / noise_s / 1e6:.1f} M receivers/s, {24 * evals / noise_s / 1e6:.0f} M "
           f"receiver x band evaluations/s of noise fmi2DoStep time (fixed costs included); "
           f"source table kept in {noise['source_table_reuses']} of {noise['steps']} steps")

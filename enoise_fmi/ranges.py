@@ -70,6 +70,7 @@ PARAMETER_RANGES: dict[str, dict[str, tuple[float, float]]] = {
         "sampling_angle": (1e-3, 0.2),
         "sampling_level": (0.01, 3.0),
         "sampling_error": (1e-3, 1.0),
+        "emission_step_angle": (0.0, 0.1),
         "lowest_level": (0.0, 150.0),
         "sel_tolerance": (1e-6, 3.0),
         **{f"obs{k}_{c}": (-1e6, 1e6) for k in range(1, 9) for c in ("x", "y")},

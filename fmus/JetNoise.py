@@ -20,7 +20,9 @@ initialisation with the allowed names.  The parameter ``kernel`` chooses the gri
 ``compiled`` (default, enoise.noise.compiled) or ``reference`` (the numpy kernel); another value
 is refused at initialisation naming the two.  ``receiver_sampling`` chooses which grid
 receivers a step evaluates: ``adaptive`` (default, enoise.noise.sampling; bounds
-``sampling_angle``, ``sampling_level`` and ``sampling_error``) or ``every_step`` (the reference path).
+``sampling_angle``, ``sampling_level`` and ``sampling_error``; communication steps merged into
+one emission step within ``emission_step_angle``, NoiseModel.advance) or ``every_step`` (the
+reference path).
 Bad parameters are refused at initialisation (fmi2Fatal) and bad inputs at the step
 (fmi2Discard, enoise_fmi.guard), each after logging the reason; soft validity limits of
 the source methods are logged as warnings once per limit (the first time, with the value),
@@ -108,6 +110,7 @@ class JetNoise(Fmi2Slave):
                                sampling_angle=self.sampling_angle,
                                sampling_level=self.sampling_level,
                                sampling_error=self.sampling_error,
+                               emission_step_angle=self.emission_step_angle,
                                phase_names=tuple(v.strip() for v in str(self.phase_names).split(";")),
                                receiver_lines=_numbers("receiver_lines_y", self.receiver_lines_y),
                                footprint_times=_numbers("footprint_times", self.footprint_times),
@@ -137,13 +140,14 @@ class JetNoise(Fmi2Slave):
                       if any(n in ENGINE_SOURCES for n in names) else None)
             airframe = (AirframeState(float(self.flap), float(self.gear))
                         if "airframe" in names else None)
-            for message in self.model.source_warnings(source, jet, engine, airframe):
+            stepped = self.model.advance(t_emission, step_size, source, jet, int(self.phase),
+                                         bool(self.final_segment), engine, airframe)
+            for message in (self.model.source_warnings(source, jet, engine, airframe)
+                            if stepped else ()):
                 limit = re.sub(r"\d[\d.eE+-]*", "#", message)   # the message without its numbers
                 if limit not in self._logged:
                     self._logged.add(limit)
                     self.log(f"t = {t_emission:.3f} s: {message}", Fmi2Status.warning)
-            self.model.step(t_emission, step_size, source, jet, int(self.phase),
-                            bool(self.final_segment), engine, airframe)
         except EnoiseError as exc:
             hint = ""
             if engine is not None and any(float(getattr(self, n)) == 0.0 for n in interface.ENGINE_NOISE_INPUTS):
@@ -166,6 +170,7 @@ class JetNoise(Fmi2Slave):
         if self.model is not None:
             m = self.model
             try:
+                m.flush()   # a communication step kept for a merged emission step
                 m.wait()   # the last step's kernel part (NoiseModel, comment "Concurrency")
             except EnoiseError as exc:   # reported once the results up to it are written
                 last_step_failed = exc

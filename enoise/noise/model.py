@@ -32,6 +32,22 @@ floor; :func:`enoise.noise.jet_source.is_silent`), counted in the metadata
 Time convention: ``step(t, dt, ...)`` is the sample of the source at emission time ``t``
 and carries the emission-time weight ``dt`` in SEL.
 
+Emission step.  :meth:`NoiseModel.advance` takes one communication step of a co-simulation:
+with adaptive receiver sampling it merges successive ones of the final steady segment into
+one emission step while, over the merged step, the geometry changes by at most
+``emission_step_angle`` [rad] (the nearest receiver's emission angle and ln distance by at
+most V dt / r, plus the turn of the body axes; the ground-interference phase
+k 2 h_s h_r / d changes by the same relative amount), every input of the source methods stays
+within EMISSION_STEP_RTOL of the last step's and no instantaneous footprint falls due; at most
+EMISSION_STEP_MAX.  Only there: SEL sums each step's sample times its length (the interval
+ending at it), whose error is of first order in the step where the step length changes
+during a receiver's event; in the steady segment each receiver's event lies within steps
+of about the same length (measured on the climb of the default take-off: merging there
+raised the largest SEL difference to every receiver in every 0.05 s step from 0.043 to
+0.125 dB).  The level segment of the default take-off at 1500 m then steps every 0.3 s
+instead of every 0.1 s.  The accuracy against every receiver in every 0.05 s step is checked
+in tests/physics/noise/test_adaptive_sampling.py.
+
 Per flight segment.  Each step carries the flight's ``phase`` number; LA,max and SEL are
 also accumulated per phase (grid, observers, receiver lines), with the phase names of
 ``phase_names``.  Receiver lines (``receiver_lines``: lines y = const along the grid's x
@@ -117,6 +133,19 @@ SOURCE_REUSE_RTOL = 1e-4
 #: 0.03 rad where a third-octave band still holds less than one fringe (phase < about 27 rad).
 HEIGHT_REUSE_RTOL = 1e-3
 HEIGHT_REUSE_FLOOR = 10.0
+#: Default largest change of the geometry over a merged emission step [rad] (NoiseModel.advance:
+#: V dt / r_nearest + the body axes' turn): 0.03 rad is 1.7 deg of emission angle and
+#: 20 lg(1.03) = 0.26 dB of spherical spreading at the nearest receiver.
+EMISSION_STEP_ANGLE = 0.03
+#: A merged emission step keeps every input of the source methods within this relative change
+#: of the last step's: 80 lg(1 + 2e-3) = 0.07 dB for the steepest law among the methods (jet
+#: mixing, about V_j^8; SOURCE_REUSE_RTOL).
+EMISSION_STEP_RTOL = 2e-3
+#: ... or within this absolute change (SI units): flap [rad] and gear position decaying
+#: towards 0 after their retraction change by a large fraction of a negligible value.
+EMISSION_STEP_ATOL = 1e-6
+#: Longest merged emission step [s].
+EMISSION_STEP_MAX = 1.0
 
 
 @dataclass(frozen=True)
@@ -185,6 +214,10 @@ class NoiseParameters:
         evaluations of a receiver [dB], 0.001..1 (default 0.1): sets each receiver's angle
         step below ``sampling_angle`` where the directivity is sharp
         (:func:`enoise.noise.sampling.angle_steps`).
+    emission_step_angle : float
+        Adaptive receiver sampling: largest change of the geometry over which
+        :meth:`NoiseModel.advance` merges communication steps into one emission step [rad],
+        0..0.1 (default 0.03; 0: every communication step is an emission step).
     far_field_distance : float
         R [m], 1..1000 (default 30, see FAR_FIELD_DISTANCE): receivers closer than R to
         the source in a step are evaluated at R and flagged near-field.
@@ -226,6 +259,7 @@ class NoiseParameters:
     sampling_angle: float = SAMPLING_ANGLE
     sampling_level: float = SAMPLING_LEVEL
     sampling_error: float = SAMPLING_ERROR
+    emission_step_angle: float = EMISSION_STEP_ANGLE
     far_field_distance: float = FAR_FIELD_DISTANCE
     phase_names: tuple[str, ...] = ("ground roll", "rotation", "first climb", "clean-up",
                                     "second climb", "level-off", "level")
@@ -308,6 +342,9 @@ class NoiseParameters:
             problems.append(f"sampling_level = {self.sampling_level} dB outside 0.01..3 dB")
         if not (np.isfinite(self.sampling_error) and 1e-3 <= self.sampling_error <= 1.0):
             problems.append(f"sampling_error = {self.sampling_error} dB outside 0.001..1 dB")
+        if not (np.isfinite(self.emission_step_angle) and 0.0 <= self.emission_step_angle <= 0.1):
+            problems.append(f"emission_step_angle = {self.emission_step_angle} rad outside "
+                            f"0..0.1 rad")
         if problems:
             raise ModelRangeError("; ".join(problems))
 
@@ -598,6 +635,11 @@ class NoiseModel:
         self._final_since: float | None = None
         self._next_completion_check = -np.inf
         self._completion_witness: dict[int, np.ndarray] = {}
+        # advance(): the call kept for a merged emission step, and what the last step's
+        # merging is measured against: (phase, final segment, method inputs, body axes)
+        self._deferred = None
+        self._merge_reference = None
+        self._calls = 0
         self.footprint_complete = False
         self.completion_time: float | None = None
 
@@ -696,6 +738,98 @@ class NoiseModel:
                          [method_inputs(n, source, jet, engine, airframe) for n in names])
         if "jet_mixing" in names and is_silent(jet.jet_velocity, source.Mach, source.T_amb):
             self.silent_source_steps += 1
+
+    def advance(self, t: float, dt: float, source: SourceState, jet: JetState, phase: int = 1,
+                final_segment: bool = False, engine: EngineNoiseState | None = None,
+                airframe: AirframeState | None = None) -> bool:
+        """The communication step of length ``dt`` [s] ending at emission time ``t`` [s]
+        (arguments as :meth:`step`): an emission step now, or, with adaptive receiver
+        sampling, kept and merged into the emission step of a later call (module docstring,
+        "Emission step").  A call in another phase or segment than the kept one first takes
+        the kept call's step.  Returns True when this call's state was stepped, False when it
+        is kept (:meth:`flush` steps it; :meth:`finish` and :meth:`result` flush)."""
+        call = (float(t), float(dt), source, jet, int(phase), bool(final_segment), engine,
+                airframe)
+        self._calls += 1
+        kept = self._deferred
+        if kept is not None and kept[4:6] != call[4:6]:
+            self.flush()
+        if self._merge(call):
+            self._deferred = call
+            return False
+        self._deferred = None
+        self._step_call(call)
+        return True
+
+    def flush(self) -> None:
+        """Take the emission step of the call :meth:`advance` kept, if any."""
+        call, self._deferred = self._deferred, None
+        if call is not None:
+            self._step_call(call)
+
+    def _step_call(self, call) -> None:
+        """:meth:`step` for a call of :meth:`advance`: its interval runs from the last
+        emission step (or, for the first, is the call's own)."""
+        t, dt, source, jet, phase, final, engine, airframe = call
+        if self._t_emission:
+            dt = t - self._t_emission[-1]
+        self.step(t, dt, source, jet, phase, final, engine, airframe)
+        if self._adaptive:
+            self._merge_reference = (phase, final, self._method_inputs(source, jet, engine,
+                                                                       airframe),
+                                     (body_x_axis(source.phi, source.theta, source.psi),
+                                      body_z_axis(source.phi, source.theta, source.psi)))
+
+    def _method_inputs(self, source, jet, engine, airframe) -> np.ndarray:
+        return np.concatenate([method_inputs(n, source, jet, engine, airframe)
+                               for n in self.params.sources])
+
+    def _merge(self, call) -> bool:
+        """Whether ``call`` may be kept for a merged emission step that the next call (of the
+        same length) would end: in the final segment only (module docstring, "Emission
+        step")."""
+        p = self.params
+        ref = self._merge_reference
+        if not (self._adaptive and p.emission_step_angle > 0.0 and self._t_emission
+                and ref is not None):
+            return False
+        t, dt, source, jet, phase, final, engine, airframe = call
+        t_last = self._t_emission[-1]
+        span = t + dt - t_last   # the merged step if the next call is merged too
+        if not (final and 0.0 < span <= EMISSION_STEP_MAX) or (phase, final) != ref[:2]:
+            return False
+        if any(t >= t_f - 1e-9 and k not in self._footprints
+               for k, t_f in enumerate(p.footprint_times)):
+            return False   # a footprint falls due at this call's step
+        inputs = self._method_inputs(source, jet, engine, airframe)
+        if not (inputs.shape == ref[2].shape
+                and np.all(np.abs(inputs - ref[2])
+                           <= EMISSION_STEP_RTOL * np.abs(ref[2]) + EMISSION_STEP_ATOL)):
+            return False   # (NaN inputs are never merged)
+        from .sampling import axes_turn
+
+        axes = (body_x_axis(source.phi, source.theta, source.psi),
+                body_z_axis(source.phi, source.theta, source.psi))
+        turn_rate = axes_turn(ref[3], axes) / (t - t_last) if t > t_last else np.inf
+        speed = float(np.hypot(np.hypot(source.vx, source.vy), source.vh))
+        r_nearest = self._nearest_receiver_distance(source) - speed * span
+        if not r_nearest > 0.0:
+            return False
+        return (speed / r_nearest + turn_rate) * span <= p.emission_step_angle
+
+    def _nearest_receiver_distance(self, source: SourceState) -> float:
+        """Smallest distance [m] from the source to the grid (its rectangle at the receiver
+        height; the receiver lines lie in it) and the observers."""
+        g = self.params.grid
+        hr = self.params.receiver_height
+        dx = max(g.x_min - source.x, 0.0, source.x - g.x_max)
+        dy = max(g.y_min - source.y, 0.0, source.y - g.y_max)
+        r = float(np.sqrt(dx * dx + dy * dy + (source.h - hr) ** 2))
+        if self._obs_x.size:
+            r = min(r, float(np.min(np.sqrt((self._obs_x - source.x) ** 2
+                                            + (self._obs_y - source.y) ** 2
+                                            + (source.h - hr) ** 2))))
+        return r
 
     def step_spectrum(self, t: float, dt: float, source: SourceState,
                       spectrum: SpectrumFunction, phase: int = 1,
@@ -1114,7 +1248,9 @@ class NoiseModel:
     def finish(self) -> None:
         """Account for the emission steps not yet evaluated at some receivers (adaptive
         receiver sampling): every such receiver is evaluated with the last step's source and
-        the steps in between interpolated.  Idempotent; called by :meth:`result`."""
+        the steps in between interpolated; a call kept by :meth:`advance` is stepped first.
+        Idempotent; called by :meth:`result`."""
+        self.flush()
         self.wait()
         if self._last_inputs is None:
             return
@@ -1265,6 +1401,12 @@ class NoiseModel:
         """Emission steps taken."""
         return len(self._t_emission)
 
+    @property
+    def communication_steps(self) -> int:
+        """Calls of :meth:`advance` (several may make one emission step), or the emission
+        steps where :meth:`step` was called directly."""
+        return max(self._calls, self.steps)
+
     def observer_levels(self, t: float) -> dict[str, np.ndarray]:
         """Observer outputs at time ``t`` [s].
 
@@ -1348,8 +1490,9 @@ class NoiseModel:
             "receiver_sampling": "adaptive" if self._adaptive else "every_step",
             "grid_evaluations": self._grid_evaluations,
             "source_table_reuses": self.source_reuses,
+            "communication_steps": self.communication_steps,
             "grid_evaluation_share": (self._grid_evaluations
-                                      / max(self.steps * self._grid_x.size, 1)),
+                                      / max(self.communication_steps * self._grid_x.size, 1)),
             "phase_names": {str(k): self.phase_name(k) for k in sorted(self._phase_metrics)},
             "footprint_complete": self.footprint_complete,
             "footprint_completion_time_s": self.completion_time,

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from enoise.noise.footprint_completion import LOWEST_LEVEL_OF_INTEREST, SEL_TOLERANCE
 from enoise.noise.kernel import LEVEL_FLOOR_DB
-from enoise.noise.model import (FAR_FIELD_DISTANCE, SAMPLING_ANGLE, SAMPLING_ERROR, SAMPLING_LEVEL,
-                                NoiseParameters)
+from enoise.noise.model import (EMISSION_STEP_ANGLE, FAR_FIELD_DISTANCE, SAMPLING_ANGLE,
+                                SAMPLING_ERROR, SAMPLING_LEVEL, NoiseParameters)
 from enoise.noise.sources import SOURCE_NAMES, FanGeometry
 
 from . import Variable
@@ -97,6 +97,11 @@ REAL_PARAMETERS = {
     "sampling_error": ("dB", SAMPLING_ERROR,
                        "adaptive receiver sampling: error budget of the source directivity's "
                        "interpolation between two evaluations, 0.001..1 dB (0.1)"),
+    "emission_step_angle": ("rad", EMISSION_STEP_ANGLE,
+                            "adaptive receiver sampling: largest change of the geometry (V dt / "
+                            "r to the nearest receiver, plus the turn of the aircraft) over which "
+                            "communication steps merge into one emission step, 0..0.1 rad "
+                            "(0.03; 0: every step)"),
     "lowest_level": ("dB", LOWEST_LEVEL_OF_INTEREST,
                      "lowest level of interest of the footprint-completion test (65 dB(A))"),
     "sel_tolerance": ("dB", SEL_TOLERANCE,

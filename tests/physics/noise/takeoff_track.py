@@ -58,9 +58,10 @@ def states_at(track: dict[str, np.ndarray], i: int):
 
 
 def replay(params, every: int = 2, stop_on_complete: bool = True, t_end: float | None = None):
-    """Run a NoiseModel with ``params`` over the recorded take-off: an emission step at every
-    ``every``-th communication point (0.05 s x every), with that point's states (the noise
-    FMU's view in the Gauss-Seidel order flight, engine, noise).  Stops after the step in
+    """Run a NoiseModel with ``params`` over the recorded take-off: a communication step at
+    every ``every``-th communication point (0.05 s x every), with that point's states (the
+    noise FMU's view in the Gauss-Seidel order flight, engine, noise), given to
+    :meth:`~enoise.noise.model.NoiseModel.advance` as the noise FMU does.  Stops after the step in
     which the footprint became complete (when ``stop_on_complete``) or at ``t_end`` [s].
     Returns the model (its result not yet taken)."""
     from enoise.noise.model import NoiseModel
@@ -72,8 +73,8 @@ def replay(params, every: int = 2, stop_on_complete: bool = True, t_end: float |
         if t_end is not None and t[i] > t_end + 1e-9:
             break
         source, jet, engine, airframe, phase, final = states_at(track, i)
-        model.step(float(t[i]), float(t[i] - t[i - every]), source, jet, phase, final, engine,
-                   airframe)
+        model.advance(float(t[i]), float(t[i] - t[i - every]), source, jet, phase, final,
+                      engine, airframe)
         if stop_on_complete and model.footprint_complete:
             break
     return model

@@ -15,7 +15,11 @@ References:
   at far_field_distance, not a prediction), and the LA,max and SEL contour areas at
   65-90 dB(A) within 1 %.  The first 90 s (ground roll, rotation, climbs, level-off) on a
   400 m grid run in every test session; the complete footprint on the 200 m grid is marked
-  slow.
+  slow.  The replay goes through NoiseModel.advance as the noise FMU does, so the guard
+  covers the merged emission steps of the final segment;
+- the stated bound of the merged emission steps: only in the final segment, V dt / r to the
+  nearest receiver <= emission_step_angle (r taken at the step's end less V dt, as the rule
+  takes it), and the merged steps cover the communication steps without a gap.
 """
 
 import numpy as np
@@ -24,7 +28,7 @@ import pytest
 from enoise.noise.model import NoiseModel, NoiseParameters, SourceState
 from enoise.noise.receivers import Observers, ReceiverGrid
 from enoise.post.contour_geometry import contour_geometry
-from .takeoff_track import replay
+from .takeoff_track import load_track, replay, states_at
 
 #: Agreement of adaptive and every-step sampling on the take-off [dB] (LA,max and SEL) and of
 #: the contour areas [-], where the reference is above GUARD_LEVEL [dB(A)].
@@ -272,7 +276,8 @@ def test_parameters_are_checked():
     grid = ReceiverGrid(0.0, 1000.0, 0.0, 1000.0, 500.0)
     from enoise.errors import ModelRangeError
 
-    for kw, name in (({"sampling_angle": 0.5}, "sampling_angle"),
+    for kw, name in (({"emission_step_angle": 0.2}, "emission_step_angle"),
+                     ({"sampling_angle": 0.5}, "sampling_angle"),
                      ({"sampling_level": 0.0}, "sampling_level"),
                      ({"sampling_error": 2.0}, "sampling_error"),
                      ({"receiver_sampling": "sometimes"}, "receiver_sampling")):
@@ -307,7 +312,7 @@ def _guard(spacing: float, t_end: float | None):
 def test_takeoff_first_90s_within_the_guard():
     """Accuracy guard on the first 90 s of the take-off, 400 m grid (module docstring)."""
     fast, _ = _guard(400.0, 90.0)
-    assert fast.grid_evaluations < 0.4 * fast.steps * fast.params.grid.count
+    assert fast.grid_evaluations < 0.4 * fast.communication_steps * fast.params.grid.count
 
 
 @pytest.mark.slow
@@ -315,7 +320,7 @@ def test_complete_takeoff_footprint_within_the_guard():
     """Accuracy guard on the complete take-off footprint, 200 m grid (module docstring)."""
     fast, ref = _guard(200.0, None)
     assert fast.footprint_complete
-    assert fast.grid_evaluations < 0.2 * fast.steps * fast.params.grid.count
+    assert fast.grid_evaluations < 0.2 * fast.communication_steps * fast.params.grid.count
 
 
 def _model_with_a_failing_sixth_step():
@@ -370,3 +375,68 @@ def test_the_steps_queued_after_a_failed_kernel_step_are_not_accumulated():
     np.testing.assert_array_equal(m.grid_metrics.SEL, sel_before)
     r = m.result()
     assert np.all(np.isnan(r["LA_step_max"][-2:])) and np.all(np.isfinite(r["LA_step_max"][:-2]))
+
+
+def _nearest_receiver_distance(params, x, y, h):
+    """Independent of the model: distance [m] from (x, y, h) to the grid's rectangle at the
+    receiver height and to the observers."""
+    g = params.grid
+    hr = params.receiver_height
+    dx = max(g.x_min - x, 0.0, x - g.x_max)
+    dy = max(g.y_min - y, 0.0, y - g.y_max)
+    ox, oy = params.observers.points()
+    r = np.hypot(np.hypot(dx, dy), h - hr)
+    return min(r, float(np.min(np.hypot(np.hypot(ox - x, oy - y), h - hr)))) if ox.size else r
+
+
+def test_merged_emission_steps_keep_the_stated_bound():
+    """The recorded take-off to t = 130 s, 0.1 s communication steps: merged emission steps
+    only in the final (level) segment, each within V dt / (r - V dt) <= emission_step_angle at
+    its end, at most EMISSION_STEP_MAX; the steps cover every communication step (their
+    lengths sum to the time run); the level segment at 1500 m steps every 0.2-0.3 s; with
+    emission_step_angle = 0 every communication step is an emission step."""
+    from enoise.noise.model import EMISSION_STEP_MAX
+
+    grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 800.0, height=1.2)
+    params = NoiseParameters(grid=grid, observers=OBSERVERS)
+    model = replay(params, every=2, t_end=130.0, stop_on_complete=False)
+    t_steps = model.result()["t_emission"]
+    track = load_track()
+    t_track = track["time"]
+    calls = np.arange(2, t_track.size, 2)
+    calls = calls[t_track[calls] <= 130.0 + 1e-9]
+    assert model.communication_steps == calls.size
+    assert t_steps[-1] == pytest.approx(t_track[calls[-1]], abs=1e-9)   # the kept call flushed
+    lengths = np.diff(t_steps)
+    merged = lengths > 0.1 + 1e-6
+    assert merged.sum() > 100
+    for t_end, dt in zip(t_steps[1:][merged], lengths[merged]):
+        i = int(np.argmin(np.abs(t_track - t_end)))
+        source, *_, final = states_at(track, i)
+        assert final and dt <= EMISSION_STEP_MAX + 1e-9
+        speed = np.sqrt(source.vx ** 2 + source.vy ** 2 + source.vh ** 2)
+        r = _nearest_receiver_distance(params, source.x, source.y, source.h) - speed * dt
+        assert speed * dt / r <= params.emission_step_angle * 1.02 + 1e-12, t_end
+    level = (t_steps[1:] > 80.0)
+    assert 0.2 - 1e-6 <= np.median(lengths[level]) <= 0.3 + 1e-6
+    every = replay(NoiseParameters(grid=grid, observers=OBSERVERS, emission_step_angle=0.0),
+                   every=2, t_end=100.0, stop_on_complete=False)
+    assert every.steps == every.communication_steps == int(np.sum(t_track[calls] <= 100.0 + 1e-9))
+
+
+def test_a_kept_call_is_stepped_before_a_call_of_another_segment():
+    """Three level-segment calls (final segment) where the first merges the next two; then a
+    call marked outside the final segment: the kept call is stepped first at its own time,
+    then the new call, so no interval moves into the other segment."""
+    grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 2000.0, height=1.2)
+    model = NoiseModel(NoiseParameters(grid=grid))
+    track = load_track()
+    rows = [int(round(t / 0.05)) for t in (150.0, 150.1, 150.2, 150.3)]
+    for i in rows[:3]:
+        source, jet, engine, airframe, phase, final = states_at(track, i)
+        model.advance(float(track["time"][i]), 0.1, source, jet, phase, final, engine, airframe)
+    assert model.steps == 1                      # the first call stepped, the next two kept
+    source, jet, engine, airframe, phase, _ = states_at(track, rows[3])
+    assert model.advance(float(track["time"][rows[3]]), 0.1, source, jet, phase, False, engine,
+                         airframe)
+    np.testing.assert_allclose(model.result()["t_emission"], [150.0, 150.2, 150.3], atol=1e-9)
