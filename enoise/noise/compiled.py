@@ -102,13 +102,13 @@ def _receiver(k, rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, s
         es[s] = 0.0
     total = 0.0
     if not silent:
-        i00 = it * n_nodes + iu
-        i10 = i00 + n_nodes
+        i00 = iu * n_theta + it   # node (theta_i, d_j): row j n_theta + i (kernel.term_table)
+        i10 = i00 + 1
         w0 = 1.0 - wu
         a0 = 1.0 - wt
         for j in range(table.shape[1]):
-            v = ((table[i00, j] * w0 + table[i00 + 1, j] * wu) * a0
-                 + (table[i10, j] * w0 + table[i10 + 1, j] * wu) * wt)
+            v = ((table[i00, j] * w0 + table[i00 + n_theta, j] * wu) * a0
+                 + (table[i10, j] * w0 + table[i10 + n_theta, j] * wu) * wt)
             e = math.exp(v) * spread
             node = term_node[j]
             if node == 0.0:
@@ -149,7 +149,7 @@ def source_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, si
         sx, sy [m], hr - hs [m], inlet axis (3), body z axis (3), velocity / c (3),
         far-field distance [m], theta0 [rad], 1/dtheta [1/rad], 1/a [1/m], 1/du [-],
         R_MIN [m] (as in :func:`enoise.noise.kernel.grid_source_levels`).
-    table : float32 (n_theta * n_nodes, n_terms)
+    table : float32 (n_nodes * n_theta, n_terms)
         ln of the band-summed term power on the (theta, distance) nodes.
     term_source : int64 (n_terms,), term_node : float64 (n_terms,)
         Source index and cos(phi) node (NO_AZIMUTH: none) of every term.

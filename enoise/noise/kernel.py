@@ -742,8 +742,8 @@ def term_table(source_height: float, receiver_height: float, terms: SourceTerms,
 
     Returns
     -------
-    table : ndarray float32, shape (n_theta * n_nodes, n_active)
-        Row ``i n_nodes + j`` holds ``ln max(M_t[i, j], floor)`` of node (theta_i, d_j) for the
+    table : ndarray float32, shape (n_nodes * n_theta, n_active)
+        Row ``j n_theta + i`` holds ``ln max(M_t[i, j], floor)`` of node (theta_i, d_j) for the
         active terms, ``M_t`` the band sum of the term's mean-square pressure at 1 m times
         10^(L_b(d_j)/10) r1(d_j)^2 / p_ref^2 [-] (spherical spreading divided out).
     active : list of int
@@ -764,10 +764,13 @@ def term_table(source_height: float, receiver_height: float, terms: SourceTerms,
                   * (r_nodes**2 / P_REF**2)[:, None]).astype(f32)             # (n_nodes, nb)
     floor = f32(10.0 ** (LEVEL_FLOOR_DB / 10.0))
     active = [t for t in range(n_terms) if np.any(terms.power[t])] or [0]
-    table = np.matmul(prop_power[None, :, :],
-                      np.ascontiguousarray(terms.power[active].transpose(1, 2, 0), dtype=f32))
+    # one matrix product (n_nodes, nb) x (nb, n_theta * n_active): rows by distance node, then
+    # emission angle (several times faster than a product per angle)
+    power = np.ascontiguousarray(terms.power[active].transpose(2, 1, 0), dtype=f32)
+    table = prop_power @ power.reshape(n_bands, n_theta * len(active))
     np.maximum(table, floor, out=table)
-    return np.log(table).reshape(n_theta * n_nodes, len(active)), active
+    np.log(table, out=table)
+    return table.reshape(n_nodes * n_theta, len(active)), active
 
 
 def grid_source_levels(receiver_x: np.ndarray, receiver_y: np.ndarray, receiver_height: float,
@@ -854,15 +857,15 @@ def grid_source_levels(receiver_x: np.ndarray, receiver_y: np.ndarray, receiver_
             raise ModelRangeError("grid_source_levels: a receiver lies beyond the propagation table")
         iu = np.minimum(fu.astype(np.intp), n_nodes - 2)
         wu = fu - iu
-        i00 = it * n_nodes + iu
-        i10 = i00 + n_nodes
+        i00 = iu * n_theta + it        # node (theta_i, d_j): row j n_theta + i (term_table)
+        i10 = i00 + 1
         w1 = wu[:, None]
         w0 = f32(1.0) - w1
         e = np.take(table, i00, axis=0) * w0
-        e += np.take(table, i00 + 1, axis=0) * w1
+        e += np.take(table, i00 + n_theta, axis=0) * w1
         e *= (f32(1.0) - wt)[:, None]
         e1 = np.take(table, i10, axis=0) * w0
-        e1 += np.take(table, i10 + 1, axis=0) * w1
+        e1 += np.take(table, i10 + n_theta, axis=0) * w1
         e1 *= wt[:, None]
         e += e1
         np.exp(e, out=e)                                          # (m, n_terms)
