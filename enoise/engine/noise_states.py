@@ -19,9 +19,10 @@ from ..data import read_quantities
 from ..errors import ModelRangeError
 from ..noise.core_combustion import CombustorState
 from ..noise.heidmann_fan import FanState
-from ..noise.shock_associated_noise import design_mach_number
+from ._jit import jitable, kernel
 from .cycle import P_SLS, T_SLS, DesignPoint
 from .gas_properties import R_s, gamma_s
+from .nozzle import supersonic_mach_from_area_ratio_s
 
 
 @lru_cache(maxsize=1)
@@ -40,10 +41,13 @@ def _stations(output):
 
 def nozzle_design_mach(output) -> float:
     """Design Mach number of the variable C-D nozzle from its exit-to-throat ratio A9/A8 [-]
-    (isentropic area-Mach relation with gamma at the nozzle entry, as the nozzle model)."""
+    (isentropic area-Mach relation with gamma at the nozzle entry: the nozzle model's own
+    supersonic root, :func:`enoise.engine.nozzle.supersonic_mach_from_area_ratio_s`,
+    compiled; 1 for A9/A8 <= 1)."""
     st = _stations(output)
     g = gamma_s(st["Tt7"], st["far7"])
-    return design_mach_number(st["nozzle_exit_area"] / st["A8"], g)
+    area_ratio = st["nozzle_exit_area"] / st["A8"]
+    return 1.0 if area_ratio <= 1.0 else float(_design_mach_compiled(area_ratio, g))
 
 
 def fully_expanded_mach(output) -> float:
@@ -61,23 +65,45 @@ def fully_expanded_mach(output) -> float:
 
 
 def fan_face_axial_mach(W, Tt, Pt, area, gamma=GAMMA, R=R_AIR) -> float:
-    """Subsonic axial Mach number from the flow function W sqrt(Tt)/(Pt A) (isentropic)."""
+    """Subsonic axial Mach number from the flow function W sqrt(Tt)/(Pt A) (isentropic);
+    the bisection runs compiled (:func:`axial_mach_from_flow_function_s`)."""
     target = W * math.sqrt(Tt) / (Pt * area)
-    ex = -0.5 * (gamma + 1.0) / (gamma - 1.0)
-
-    def q(m):
-        return math.sqrt(gamma / R) * m * (1.0 + 0.5 * (gamma - 1.0) * m * m) ** ex
-
-    if target >= q(1.0):
+    m = _axial_mach_compiled(target, gamma, R)
+    if m != m:
+        ex = -0.5 * (gamma + 1.0) / (gamma - 1.0)
         raise ModelRangeError(f"noise states: fan-face flow function {target:.4g} at or above "
-                              f"choking ({q(1.0):.4g}): no subsonic axial Mach number")
+                              f"choking ({_flow_function_q(1.0, gamma, R, ex):.4g}): no subsonic "
+                              f"axial Mach number")
+    return m
+
+
+@jitable
+def _flow_function_q(m, gamma, R, ex):
+    """Flow function sqrt(gamma/R) M (1 + (gamma-1)/2 M^2)^ex, ex = -(gamma+1)/(2(gamma-1))."""
+    return math.sqrt(gamma / R) * m * (1.0 + 0.5 * (gamma - 1.0) * m * m) ** ex
+
+
+@jitable
+def axial_mach_from_flow_function_s(target, gamma, R):
+    """Subsonic Mach number whose flow function (:func:`_flow_function_q`) is ``target``, by
+    bisection to adjacent doubles (about 54 halvings); NaN at or above choking."""
+    ex = -0.5 * (gamma + 1.0) / (gamma - 1.0)
+    if target >= _flow_function_q(1.0, gamma, R, ex):
+        return math.nan
     lo, hi = 0.0, 1.0
-    for _ in range(80):   # bisection to adjacent doubles (about 54 halvings), then no change
+    for _ in range(80):
         mid = 0.5 * (lo + hi)
         if mid == lo or mid == hi:
             break
-        lo, hi = (mid, hi) if q(mid) < target else (lo, mid)
+        if _flow_function_q(mid, gamma, R, ex) < target:
+            lo = mid
+        else:
+            hi = mid
     return 0.5 * (lo + hi)
+
+
+_axial_mach_compiled = kernel(axial_mach_from_flow_function_s)
+_design_mach_compiled = kernel(supersonic_mach_from_area_ratio_s)
 
 
 def _tip_machs(W, Tt, Pt, n1_rpm, geometry):
