@@ -443,7 +443,10 @@ class GuardedSlave(Fmi2Slave):
                 self._log_error(f"{type(self).__name__}: fmi2Set{what}: value reference {vr!r} is "
                                 f"not a {what} variable of this FMU; ignored")
                 continue
-            why = self._set_refusal(var)
+            key = (vr, self._fmi_state)   # the refusal depends on the variable and the state
+            refusals = self.__dict__.setdefault("_refusals", {})
+            why = refusals[key] if key in refusals else refusals.setdefault(
+                key, self._set_refusal(var))
             if why is not None:
                 self._log_error(f"{type(self).__name__}: fmi2Set{what} {var.name} = {value!r} refused: {why}")
                 continue
