@@ -516,8 +516,19 @@ def _draw_in_worker(result_dir: str, out: str, names) -> tuple[dict[str, list[Pa
 
 
 def _warm_up() -> None:
-    """FigureWorker's first task: the imports and matplotlib's set-up of a figure process."""
-    _pyplot().close(_pyplot().figure())
+    """FigureWorker's first task: the imports and matplotlib's first-use set-up (fonts, text
+    layout, the PNG writer) of a figure process, by drawing a small figure into memory (about
+    0.4 s that the first real figure then does not take)."""
+    import io
+
+    plt = _pyplot()
+    fig, ax = plt.subplots()
+    ax.semilogx([1.0, 10.0], [0.0, 1.0], label="warm-up")
+    ax.set_xlabel("x [s]")
+    ax.legend()
+    fig.suptitle("warm-up")
+    fig.savefig(io.BytesIO(), format="png", dpi=120, bbox_inches="tight")
+    plt.close(fig)
 
 
 class FigureWorker:
