@@ -745,18 +745,16 @@ class NoiseModel:
         """The communication step of length ``dt`` [s] ending at emission time ``t`` [s]
         (arguments as :meth:`step`): an emission step now, or, with adaptive receiver
         sampling, kept and merged into the emission step of a later call (module docstring,
-        "Emission step").  A call in another phase or segment than the kept one, or with the
-        source methods' inputs changed beyond EMISSION_STEP_RTOL, first takes the kept
-        call's step.  Returns True when this call's state was stepped, False when it
+        "Emission step").  A call in another phase or segment than the kept one first takes
+        the kept call's step.  Returns True when this call's state was stepped, False when it
         is kept (:meth:`flush` steps it; :meth:`finish` and :meth:`result` flush)."""
         call = (float(t), float(dt), source, jet, int(phase), bool(final_segment), engine,
                 airframe)
         self._calls += 1
         kept = self._deferred
-        inputs = self._method_inputs(source, jet, engine, airframe) if self._adaptive else None
-        if kept is not None and (kept[4:6] != call[4:6] or not self._inputs_kept(inputs)):
-            self.flush()   # the kept call's interval keeps its own state
-        if self._merge(call, inputs):
+        if kept is not None and kept[4:6] != call[4:6]:
+            self.flush()
+        if self._merge(call):
             self._deferred = call
             return False
         self._deferred = None
@@ -786,15 +784,7 @@ class NoiseModel:
         return np.concatenate([method_inputs(n, source, jet, engine, airframe)
                                for n in self.params.sources])
 
-    def _inputs_kept(self, inputs) -> bool:
-        """The source methods' inputs within EMISSION_STEP_RTOL (or EMISSION_STEP_ATOL) of
-        the last step's (NaN never)."""
-        ref = self._merge_reference
-        return (ref is not None and inputs is not None and inputs.shape == ref[2].shape
-                and bool(np.all(np.abs(inputs - ref[2])
-                                <= EMISSION_STEP_RTOL * np.abs(ref[2]) + EMISSION_STEP_ATOL)))
-
-    def _merge(self, call, inputs) -> bool:
+    def _merge(self, call) -> bool:
         """Whether ``call`` may be kept for a merged emission step that the next call (of the
         same length) would end: in the final segment only (module docstring, "Emission
         step")."""
@@ -811,8 +801,11 @@ class NoiseModel:
         if any(t >= t_f - 1e-9 and k not in self._footprints
                for k, t_f in enumerate(p.footprint_times)):
             return False   # a footprint falls due at this call's step
-        if not self._inputs_kept(inputs):
-            return False
+        inputs = self._method_inputs(source, jet, engine, airframe)
+        if not (inputs.shape == ref[2].shape
+                and np.all(np.abs(inputs - ref[2])
+                           <= EMISSION_STEP_RTOL * np.abs(ref[2]) + EMISSION_STEP_ATOL)):
+            return False   # (NaN inputs are never merged)
         from .sampling import axes_turn
 
         axes = (body_x_axis(source.phi, source.theta, source.psi),

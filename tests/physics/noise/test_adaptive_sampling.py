@@ -440,22 +440,3 @@ def test_a_kept_call_is_stepped_before_a_call_of_another_segment():
     assert model.advance(float(track["time"][rows[3]]), 0.1, source, jet, phase, False, engine,
                          airframe)
     np.testing.assert_allclose(model.result()["t_emission"], [150.0, 150.2, 150.3], atol=1e-9)
-
-
-def test_a_kept_call_is_stepped_before_a_call_whose_source_changed():
-    """As above, the fourth call in the same segment but with the jet velocity 1 % higher
-    (beyond EMISSION_STEP_RTOL): the kept call keeps its own state for its interval."""
-    import dataclasses
-
-    grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 2000.0, height=1.2)
-    model = NoiseModel(NoiseParameters(grid=grid))
-    track = load_track()
-    rows = [int(round(t / 0.05)) for t in (150.0, 150.1, 150.2, 150.3)]
-    for i in rows[:3]:
-        source, jet, engine, airframe, phase, final = states_at(track, i)
-        model.advance(float(track["time"][i]), 0.1, source, jet, phase, final, engine, airframe)
-    source, jet, engine, airframe, phase, final = states_at(track, rows[3])
-    faster = dataclasses.replace(jet, jet_velocity=1.01 * jet.jet_velocity)
-    model.advance(float(track["time"][rows[3]]), 0.1, source, faster, phase, final, engine,
-                  airframe)
-    np.testing.assert_allclose(model.result()["t_emission"][:2], [150.0, 150.2], atol=1e-9)
