@@ -37,9 +37,10 @@ with adaptive receiver sampling it merges successive ones of the final steady se
 one emission step while, over the merged step, the geometry changes by at most
 ``emission_step_angle`` [rad] (the nearest receiver's emission angle and ln distance by at
 most V dt / r, plus the turn of the body axes; the ground-interference phase
-k 2 h_s h_r / d changes by the same relative amount), every input of the source methods stays
-within EMISSION_STEP_RTOL of the last step's and no instantaneous footprint falls due; at most
-EMISSION_STEP_MAX.  Only there: SEL sums each step's sample times its length (the interval
+k 2 h_s h_r / d changes by the same relative amount), every input of the source methods of
+each call kept for it stays within EMISSION_STEP_RTOL of the last step's (the call that ends
+the merged step gives its state to the step) and no instantaneous footprint falls due; at
+most EMISSION_STEP_MAX.  Only there: SEL sums each step's sample times its length (the interval
 ending at it), whose error is of first order in the step where the step length changes
 during a receiver's event; in the steady segment each receiver's event lies within steps
 of about the same length (measured on the climb of the default take-off: merging there
