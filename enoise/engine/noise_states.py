@@ -19,9 +19,10 @@ from ..data import read_quantities
 from ..errors import ModelRangeError
 from ..noise.core_combustion import CombustorState
 from ..noise.heidmann_fan import FanState
-from ._jit import jitable, kernel
+from ._jit import kernel
 from .cycle import P_SLS, T_SLS, DesignPoint
 from .gas_properties import R_s, gamma_s
+from .mixer import flow_function_s, mach_from_flow_s
 from .nozzle import supersonic_mach_from_area_ratio_s
 
 
@@ -65,44 +66,18 @@ def fully_expanded_mach(output) -> float:
 
 
 def fan_face_axial_mach(W, Tt, Pt, area, gamma=GAMMA, R=R_AIR) -> float:
-    """Subsonic axial Mach number from the flow function W sqrt(Tt)/(Pt A) (isentropic);
-    the bisection runs compiled (:func:`axial_mach_from_flow_function_s`)."""
+    """Subsonic axial Mach number from the flow function W sqrt(Tt)/(Pt A) (isentropic; the
+    mixer's compiled inversion :func:`enoise.engine.mixer.mach_from_flow_s`, Walsh & Fletcher
+    2004, chapter 3)."""
     target = W * math.sqrt(Tt) / (Pt * area)
-    m = _axial_mach_compiled(target, gamma, R)
-    if m != m:
-        ex = -0.5 * (gamma + 1.0) / (gamma - 1.0)
+    choking = flow_function_s(1.0, gamma, R)
+    if target >= choking:
         raise ModelRangeError(f"noise states: fan-face flow function {target:.4g} at or above "
-                              f"choking ({_flow_function_q(1.0, gamma, R, ex):.4g}): no subsonic "
-                              f"axial Mach number")
-    return m
+                              f"choking ({choking:.4g}): no subsonic axial Mach number")
+    return float(_mach_from_flow_compiled(target, gamma, R))
 
 
-@jitable
-def _flow_function_q(m, gamma, R, ex):
-    """Flow function sqrt(gamma/R) M (1 + (gamma-1)/2 M^2)^ex, ex = -(gamma+1)/(2(gamma-1))."""
-    return math.sqrt(gamma / R) * m * (1.0 + 0.5 * (gamma - 1.0) * m * m) ** ex
-
-
-@jitable
-def axial_mach_from_flow_function_s(target, gamma, R):
-    """Subsonic Mach number whose flow function (:func:`_flow_function_q`) is ``target``, by
-    bisection to adjacent doubles (about 54 halvings); NaN at or above choking."""
-    ex = -0.5 * (gamma + 1.0) / (gamma - 1.0)
-    if target >= _flow_function_q(1.0, gamma, R, ex):
-        return math.nan
-    lo, hi = 0.0, 1.0
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        if mid == lo or mid == hi:
-            break
-        if _flow_function_q(mid, gamma, R, ex) < target:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
-_axial_mach_compiled = kernel(axial_mach_from_flow_function_s)
+_mach_from_flow_compiled = kernel(mach_from_flow_s)
 _design_mach_compiled = kernel(supersonic_mach_from_area_ratio_s)
 
 

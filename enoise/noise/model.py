@@ -149,6 +149,13 @@ EMISSION_STEP_ATOL = 1e-6
 EMISSION_STEP_MAX = 1.0
 
 
+def _within(values: np.ndarray, reference, rtol: float, atol: float = 0.0) -> bool:
+    """Every value within rtol |reference| + atol of the reference's (same shape; NaN never):
+    the keep rules of the source tables, warnings and merged emission steps."""
+    return (reference is not None and values.shape == reference.shape
+            and bool(np.all(np.abs(values - reference) <= rtol * np.abs(reference) + atol)))
+
+
 @dataclass(frozen=True)
 class NoiseParameters:
     """Parameters of a noise run (SI units).
@@ -684,11 +691,9 @@ class NoiseModel:
         (:func:`enoise.noise.sources.source_warnings`; raises where a hard limit is crossed)."""
         from .sources import source_warnings
 
-        inputs = np.concatenate([method_inputs(n, source, jet, engine, airframe)
-                                 for n in self.params.sources])
+        inputs = self._method_inputs(source, jet, engine, airframe)
         cached = self._warning_cache
-        if (self._adaptive and cached is not None and cached[0].shape == inputs.shape
-                and np.all(np.abs(inputs - cached[0]) <= SOURCE_REUSE_RTOL * np.abs(cached[0]))):
+        if self._adaptive and cached is not None and _within(inputs, cached[0], SOURCE_REUSE_RTOL):
             return list(cached[1])   # the state the source table is kept for (SOURCE_REUSE_RTOL)
         theta = np.linspace(0.0, np.pi, self.params.n_theta)
         out = list(source_warnings(self.params.sources, self.f, theta, source, jet, engine,
@@ -735,8 +740,12 @@ class NoiseModel:
         terms = source_terms(names, self.f, source, jet, engine, airframe,
                              jet_method=self.params.source_method,
                              fan_geometry=self.params.fan_geometry)
-        self._step_terms(t, dt, source, names, terms, phase, final_segment,
-                         [method_inputs(n, source, jet, engine, airframe) for n in names])
+        inputs = [method_inputs(n, source, jet, engine, airframe) for n in names]
+        self._step_terms(t, dt, source, names, terms, phase, final_segment, inputs)
+        if self._adaptive:   # what a merged emission step after this one is measured against
+            self._merge_reference = (int(phase), bool(final_segment), np.concatenate(inputs),
+                                     (body_x_axis(source.phi, source.theta, source.psi),
+                                      body_z_axis(source.phi, source.theta, source.psi)))
         if "jet_mixing" in names and is_silent(jet.jet_velocity, source.Mach, source.T_amb):
             self.silent_source_steps += 1
 
@@ -775,13 +784,9 @@ class NoiseModel:
         if self._t_emission:
             dt = t - self._t_emission[-1]
         self.step(t, dt, source, jet, phase, final, engine, airframe)
-        if self._adaptive:
-            self._merge_reference = (phase, final, self._method_inputs(source, jet, engine,
-                                                                       airframe),
-                                     (body_x_axis(source.phi, source.theta, source.psi),
-                                      body_z_axis(source.phi, source.theta, source.psi)))
 
     def _method_inputs(self, source, jet, engine, airframe) -> np.ndarray:
+        """The inputs of the selected sources' methods, one array (method_inputs)."""
         return np.concatenate([method_inputs(n, source, jet, engine, airframe)
                                for n in self.params.sources])
 
@@ -802,10 +807,8 @@ class NoiseModel:
         if any(t >= t_f - 1e-9 and k not in self._footprints
                for k, t_f in enumerate(p.footprint_times)):
             return False   # a footprint falls due at this call's step
-        inputs = self._method_inputs(source, jet, engine, airframe)
-        if not (inputs.shape == ref[2].shape
-                and np.all(np.abs(inputs - ref[2])
-                           <= EMISSION_STEP_RTOL * np.abs(ref[2]) + EMISSION_STEP_ATOL)):
+        if not _within(self._method_inputs(source, jet, engine, airframe), ref[2],
+                       EMISSION_STEP_RTOL, EMISSION_STEP_ATOL):
             return False   # (NaN inputs are never merged)
         from .sampling import axes_turn
 
@@ -892,8 +895,8 @@ class NoiseModel:
             own = [(s_i, c, fn) for s_i, c, fn in terms if s_i == k]
             key = inputs[k] if inputs is not None else None
             cached = self._source_cache.get(k)
-            if (key is not None and cached is not None and cached[0].shape == key.shape
-                    and np.all(np.abs(key - cached[0]) <= SOURCE_REUSE_RTOL * np.abs(cached[0]))):
+            if key is not None and cached is not None and _within(key, cached[0],
+                                                                  SOURCE_REUSE_RTOL):
                 rows.append(cached[1])
                 continue
             part = tabulate_source_terms([(0, c, fn) for _, c, fn in own], 1, self.f.size,
