@@ -58,11 +58,17 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+from numba.extending import register_jitable
 
 from ..atmosphere import GAMMA, R_AIR
 from ..data import read_quantities
+from ..compile_cache import register_module
 from ..errors import ModelRangeError
 from .source_tables import check_spectrum_arguments, finite_number
+
+# the compiled spectra (_spectra_compiled) keep their code in the project's compile cache
+register_module(__file__)
 
 SOURCE = "Fink airframe noise"
 COMPONENTS = ("wing", "horizontal_tail", "vertical_tail", "flaps", "main_gear", "nose_gear")
@@ -142,36 +148,46 @@ def _check(f, theta, geometry, flight_mach, T_amb, p_amb, flap_deflection, gear,
     return f, theta, m0, t0, p0, max(flap, 0.0), g, ph
 
 
+@register_jitable
 def _trailing_edge(S, delta_wing):
-    """F of trailing-edge noise (module docstring, Zorumski sec. 8.8): 0.613 x^4 (x^1.5 + 0.5)^-4
-    (0.485 x^4 (x^1.35 + 0.5)^-4 for a delta wing), x = 10 S; the integer powers as products
-    (a power over the (theta, f) array takes about ten times as long)."""
+    """F of trailing-edge noise (module docstring, Zorumski sec. 8.8) at one Strouhal number:
+    0.613 x^4 (x^1.5 + 0.5)^-4 (0.485 x^4 (x^1.35 + 0.5)^-4 for a delta wing), x = 10 S."""
     x = 10.0 * S
     x2 = x * x
     if delta_wing:
         y = x**1.35 + 0.5
         c = 0.485
     else:
-        y = x * np.sqrt(x) + 0.5
+        y = x * math.sqrt(x) + 0.5
         c = 0.613
     y2 = y * y
     return c * (x2 * x2) / (y2 * y2)
 
 
+@register_jitable
 def flap_spectrum(S, slots):
-    """F of trailing-edge flap noise (Zorumski sec. 8.8 eqs. 17-18)."""
-    S = np.asarray(S, dtype=float)
+    """F of trailing-edge flap noise (Zorumski sec. 8.8 eqs. 17-18) at one Strouhal number."""
     if slots < 3:
-        return np.where(S < 2.0, 0.0480 * S, np.where(S <= 20.0, 0.1406 * S**-0.55, 216.49 * S**-3.0))
-    return np.where(S < 2.0, 0.0257 * S, np.where(S <= 75.0, 0.0536 * S**-0.0625, 17078.0 * S**-3.0))
+        if S < 2.0:
+            return 0.0480 * S
+        return 0.1406 * S**-0.55 if S <= 20.0 else 216.49 * S**-3.0
+    if S < 2.0:
+        return 0.0257 * S
+    return 0.0536 * S**-0.0625 if S <= 75.0 else 17078.0 * S**-3.0
 
 
+@register_jitable
 def gear_spectra(S, wheels):
-    """(F_wheel, F_strut) of landing-gear noise (Zorumski sec. 8.8 eqs. 25-28)."""
-    S = np.asarray(S, dtype=float)
+    """(F_wheel, F_strut) of landing-gear noise (Zorumski sec. 8.8 eqs. 25-28) at one
+    Strouhal number."""
+    S2 = S * S
     if wheels <= 2:
-        return 13.59 * S**2 * (12.5 + S**2) ** -2.25, 5.325 * S**2 / (30.0 + S**8)
-    return 0.0577 * S**2 * (1.0 + 0.25 * S**2) ** -1.5, 1.280 * S**3 * (1.06 + S**2) ** -3
+        y = 12.5 + S2   # y^-2.25 = 1 / (y^2 y^(1/4)), without a general power
+        S4 = S2 * S2
+        return 13.59 * S2 / (y * y * math.sqrt(math.sqrt(y))), 5.325 * S2 / (30.0 + S4 * S4)
+    z = 1.0 + 0.25 * S2
+    y = 1.06 + S2
+    return 0.0577 * S2 / (z * math.sqrt(z)), 1.280 * S2 * S / (y * y * y)
 
 
 def fink_airframe_spectrum(f, theta, geometry: AirframeGeometry, flight_mach, T_amb, p_amb,
@@ -228,59 +244,94 @@ def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_a
     unknown = [c for c in components if c not in COMPONENTS]
     if unknown or not components:
         raise ModelRangeError(f"{SOURCE}: components {tuple(components)!r}; allowed: {COMPONENTS}")
-    outs = [np.zeros((theta.size, f.size)) for _ in phis]
     if m0 == 0.0:
-        return outs
+        return [np.zeros((theta.size, f.size)) for _ in phis]
     c0 = math.sqrt(GAMMA * R_AIR * t0)
     rho0 = p0 / (R_AIR * t0)
     bw = geometry.wing_span
-    doppler = 1.0 - m0 * np.cos(theta)
-    f_e = f[None, :] * doppler[:, None]
-    scale = (rho0 * c0 * c0) ** 2 * bw**2 / (4.0 * np.pi) * doppler[:, None] ** -4
     k_te = K_CLEAN if geometry.aerodynamically_clean else K_CONVENTIONAL
-    cos_half2 = np.cos(0.5 * theta) ** 2
-    surfaces = (("wing", geometry.wing_area, geometry.wing_span, lambda phi: math.cos(phi) ** 2,
-                 geometry.delta_wing),
+    # per component: (Pi*, S / f_e, kind, flag); kinds: 0 wing or tailplane trailing edge
+    # (D ~ cos^2 phi), 1 fin trailing edge (sin^2 phi), 2 flaps, 3 gear
+    rows = []
+    surfaces = (("wing", geometry.wing_area, geometry.wing_span, 0, geometry.delta_wing),
                 ("horizontal_tail", geometry.horizontal_tail_area, geometry.horizontal_tail_span,
-                 lambda phi: math.cos(phi) ** 2, False),
-                ("vertical_tail", geometry.vertical_tail_area, geometry.vertical_tail_span,
-                 lambda phi: math.sin(phi) ** 2, geometry.delta_wing))
-    for name, area, span, azimuth, delta in surfaces:
-        if name not in components:
-            continue
-        d_star = trailing_edge_thickness(area, span, m0, t0, p0)  # delta/b_x
-        power = k_te * m0**5 * d_star * (span / bw) ** 2
-        S = f_e * d_star * span / (m0 * c0)
-        shape = (scale * power) * _trailing_edge(S, delta)
-        for out, phi in zip(outs, phis):
-            out += (4.0 * azimuth(phi) * cos_half2)[:, None] * shape
+                 0, False),
+                ("vertical_tail", geometry.vertical_tail_area, geometry.vertical_tail_span, 1,
+                 geometry.delta_wing))
+    for name, area, span, kind, delta in surfaces:
+        if name in components:
+            d_star = trailing_edge_thickness(area, span, m0, t0, p0)  # delta/b_x
+            rows.append((k_te * m0**5 * d_star * (span / bw) ** 2,
+                         d_star * span / (m0 * c0), kind, float(delta), 0.0))
     if "flaps" in components and flap > 0.0:
         k = 2.787e-4 if geometry.flap_slots < 3 else 3.509e-4
-        power = k * m0**6 * geometry.flap_area / bw**2 * math.sin(flap) ** 2
-        S = f_e * geometry.flap_area / (m0 * geometry.flap_span * c0)
-        shape = flap_spectrum(S, geometry.flap_slots)
-        for out, phi in zip(outs, phis):
-            D = 3.0 * (math.sin(flap) * np.cos(theta)
-                       + math.cos(flap) * np.sin(theta) * math.cos(phi)) ** 2
-            out += scale * power * D[:, None] * shape
+        rows.append((k * m0**6 * geometry.flap_area / bw**2 * math.sin(flap) ** 2,
+                     geometry.flap_area / (m0 * geometry.flap_span * c0), 2,
+                     float(geometry.flap_slots), 0.0))
     gears = (("main_gear", geometry.main_gear_count, geometry.main_gear_wheels,
               geometry.main_gear_tire_diameter, geometry.main_gear_strut_length),
              ("nose_gear", geometry.nose_gear_count, geometry.nose_gear_wheels,
               geometry.nose_gear_tire_diameter, geometry.nose_gear_strut_length))
     for name, count, wheels, d, length in gears:
-        if name not in components or g == 0.0:
-            continue
-        k_wheel = 4.349e-4 if wheels <= 2 else 3.414e-4
-        p_wheel = k_wheel * m0**6 * wheels * (d / bw) ** 2
-        p_strut = 2.753e-4 * m0**6 * (d / bw) ** 2 * (length / d)
-        S = f_e * d / (m0 * c0)
-        F_wheel, F_strut = gear_spectra(S, wheels)
-        D_wheel = 1.5 * np.sin(theta) ** 2
-        for out, phi in zip(outs, phis):
-            D_strut = 3.0 * np.sin(theta) ** 2 * math.sin(phi) ** 2
-            out += g * count * scale * (p_wheel * D_wheel[:, None] * F_wheel
-                                        + p_strut * D_strut[:, None] * F_strut)
-    return outs
+        if name in components and g != 0.0:
+            k_wheel = 4.349e-4 if wheels <= 2 else 3.414e-4
+            p_wheel = k_wheel * m0**6 * wheels * (d / bw) ** 2
+            p_strut = 2.753e-4 * m0**6 * (d / bw) ** 2 * (length / d)
+            rows.append((g * count * p_wheel, d / (m0 * c0), 3, float(wheels),
+                         g * count * p_strut))
+    out = _spectra_compiled(f, theta, np.asarray(phis, dtype=float), m0,
+                            (rho0 * c0 * c0) ** 2 * bw**2 / (4.0 * np.pi),
+                            np.array(rows, dtype=float).reshape(-1, 5), math.sin(flap),
+                            math.cos(flap))
+    return list(out)
+
+
+@njit(cache=True, nogil=True)
+def _spectra_compiled(f, theta, phis, flight_mach, scale, rows, sin_flap, cos_flap):
+    """The sum of eq. 1 over the components ``rows`` (Pi*, S / f_e, kind, flag, Pi*_strut;
+    kinds and flags as built by :func:`fink_airframe_spectra`), shape (n_phi, n_theta, n_f)
+    [Pa^2 at 1 m]: each (theta, f) pair's Doppler factor, Strouhal number, band shape and
+    directivity in one loop."""
+    n_phi, n_theta, n_f = phis.size, theta.size, f.size
+    out = np.zeros((n_phi, n_theta, n_f))
+    cos2 = np.empty(n_phi)
+    sin2 = np.empty(n_phi)
+    cos1 = np.empty(n_phi)
+    for p in range(n_phi):
+        cos1[p] = math.cos(phis[p])
+        cos2[p] = cos1[p] ** 2
+        sin2[p] = math.sin(phis[p]) ** 2
+    directivity = np.empty(n_phi)
+    for i in range(n_theta):
+        ct, st = math.cos(theta[i]), math.sin(theta[i])
+        doppler = 1.0 - flight_mach * ct
+        amplification = scale * doppler**-4
+        cos_half2 = math.cos(0.5 * theta[i]) ** 2
+        for c in range(rows.shape[0]):
+            power, s_per_f, kind, flag, power_strut = rows[c]
+            for p in range(n_phi):
+                if kind == 0.0:
+                    directivity[p] = 4.0 * cos2[p] * cos_half2
+                elif kind == 1.0:
+                    directivity[p] = 4.0 * sin2[p] * cos_half2
+                elif kind == 2.0:
+                    directivity[p] = 3.0 * (sin_flap * ct + cos_flap * st * cos1[p]) ** 2
+            for j in range(n_f):
+                S = f[j] * doppler * s_per_f
+                if kind <= 1.0:
+                    shape = _trailing_edge(S, flag != 0.0)
+                elif kind == 2.0:
+                    shape = flap_spectrum(S, flag)
+                else:
+                    wheel, strut = gear_spectra(S, flag)
+                for p in range(n_phi):
+                    if kind <= 2.0:
+                        out[p, i, j] += amplification * power * directivity[p] * shape
+                    else:
+                        out[p, i, j] += amplification * (power * 1.5 * st * st * wheel
+                                                         + power_strut * 3.0 * st * st
+                                                         * sin2[p] * strut)
+    return out
 
 
 def fink_airframe_warnings(f, theta, geometry: AirframeGeometry, flight_mach, T_amb, p_amb,

@@ -103,10 +103,15 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numba import njit
 
 from ..atmosphere import A0, RHO0
+from ..compile_cache import register_module
 from ..data import read_rows
 from ..errors import ModelRangeError
+
+# the compiled band sum (_band_mean_square) keeps its code in the project's compile cache
+register_module(__file__)
 
 #: Reference pressure [Pa].
 P_REF = 20e-6
@@ -223,35 +228,6 @@ def uncorrected_overall_level(component: StoneComponent, velocity_ratio):
     return component.level_constant + 10.0 * np.log10(x**N / (1.0 + component.saturation * x ** (N - 3.0)))
 
 
-def _bilinear(table: SpectrumTable, log_s: np.ndarray, theta_eff_deg: np.ndarray,
-              cell=None) -> np.ndarray:
-    """Bilinear interpolation of T_c in (log10 S, theta'); log_s (n, m), theta_eff (n,).
-    ``cell``: :func:`_bilinear_cell` of these points on the table's grid, when known."""
-    k, u, v = cell if cell is not None else _bilinear_cell(table, log_s, theta_eff_deg)
-    z = table.level.ravel()
-    ny = table.level.shape[1]
-    one_u, one_v = 1 - u, 1 - v
-    return (one_u * one_v * z[k] + u * one_v * z[k + ny]
-            + one_u * v * z[k + 1] + u * v * z[k + ny + 1])
-
-
-def _same_grid(a: SpectrumTable, b: SpectrumTable) -> bool:
-    """True when two Stone tables have the same (log10 S, theta') breakpoints."""
-    return (a is b or (np.array_equal(a.log_s, b.log_s)
-                       and np.array_equal(a.theta_eff_deg, b.theta_eff_deg)))
-
-
-def _bilinear_cell(table: SpectrumTable, log_s: np.ndarray, theta_eff_deg: np.ndarray):
-    """(flat index of the lower corner in ``table.level``, fraction in log10 S, fraction in
-    theta' as a column) of the points' cells: shared by tables on the same grid."""
-    xs, ys = table.log_s, table.theta_eff_deg
-    i = np.clip(np.searchsorted(xs, log_s, side="right") - 1, 0, xs.size - 2)
-    u = (log_s - xs[i]) / (xs[i + 1] - xs[i])
-    j = np.clip(np.searchsorted(ys, theta_eff_deg, side="right") - 1, 0, ys.size - 2)
-    v = ((theta_eff_deg - ys[j]) / (ys[j + 1] - ys[j]))[:, None]
-    return i * ys.size + j[:, None], u, v
-
-
 @dataclass(frozen=True)
 class StoneState:
     """Derived quantities of one jet/flight state, shared by both components."""
@@ -302,21 +278,62 @@ def stone_state(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T_am
     return StoneState(vr, ver, float(density_exponent(ver)), theta_eff, log_s)
 
 
-def component_band_levels(component: StoneComponent, state: StoneState, theta, jet_density,
-                          jet_area, flight_mach, rho_amb, c_amb, distance=1.0,
-                          flight_effect="relative_velocity", cell=None) -> np.ndarray:
-    """SPL_c of (S1) [dB re 20 uPa], shape (len(theta), len(f)); ``cell`` as in
-    :func:`_bilinear` (the component tables share one grid)."""
+def component_levels(component: StoneComponent, state: StoneState, theta, jet_density,
+                     jet_area, flight_mach, rho_amb, c_amb, distance=1.0,
+                     flight_effect="relative_velocity") -> np.ndarray:
+    """SPL_c of (S1) without the spectrum table T_c [dB re 20 uPa], shape (len(theta),):
+    every term that depends on the emission angle but not on the band."""
     theta = np.asarray(theta, dtype=float)
-    table = load_table(component.table)
     mach_for_mc = flight_mach if flight_effect == "relative_velocity" else 0.0
     Mc = convective_mach(state.jet_velocity_ratio, mach_for_mc, component.convection_factor)
-    level = (uncorrected_overall_level(component, state.effective_velocity_ratio)
-             + 10.0 * np.log10((rho_amb / RHO0) ** 2 * (c_amb / A0) ** 4)
-             + 10.0 * np.log10(jet_area / distance**2)
-             + 10.0 * state.omega * np.log10(jet_density / rho_amb)
-             + convective_amplification_db(Mc, theta))
-    return level[:, None] + _bilinear(table, state.log_s, state.theta_eff_deg, cell)
+    return (uncorrected_overall_level(component, state.effective_velocity_ratio)
+            + 10.0 * np.log10((rho_amb / RHO0) ** 2 * (c_amb / A0) ** 4)
+            + 10.0 * np.log10(jet_area / distance**2)
+            + 10.0 * state.omega * np.log10(jet_density / rho_amb)
+            + convective_amplification_db(Mc, theta))
+
+
+@lru_cache(maxsize=None)
+def _component_tables(components: tuple) -> tuple:
+    """(log10 S breakpoints, theta' breakpoints, T_c of each component stacked (n_c, n_s,
+    n_theta')) of the components' tables, which share one grid (ValueError if not)."""
+    tables = [load_table(COMPONENTS[name].table) for name in components]
+    first = tables[0]
+    for t in tables[1:]:
+        if not (np.array_equal(t.log_s, first.log_s)
+                and np.array_equal(t.theta_eff_deg, first.theta_eff_deg)):
+            raise ValueError(f"Stone tables {components} are not on one (log10 S, theta') grid")
+    return first.log_s, first.theta_eff_deg, np.stack([t.level for t in tables])
+
+
+@njit(cache=True, nogil=True)
+def _cell(breakpoints, x):
+    """(index of the lower breakpoint, fraction) of x in ascending ``breakpoints``, the
+    cell clipped to the table (linear extrapolation beyond its ends)."""
+    i = min(max(np.searchsorted(breakpoints, x, side="right") - 1, 0), breakpoints.size - 2)
+    return i, (x - breakpoints[i]) / (breakpoints[i + 1] - breakpoints[i])
+
+
+@njit(cache=True, nogil=True)
+def _band_mean_square(log_s, theta_eff_deg, levels, log_s_nodes, theta_nodes, table):
+    """(S8)-(S9): sum over the components c of p_ref^2 10^((levels[c] + T_c)/10) [Pa^2],
+    shape (n_theta, n_f), with T_c(log10 S, theta') bilinear in ``table[c]`` (n_s, n_theta')
+    on the breakpoints ``log_s_nodes`` x ``theta_nodes``; ``levels`` (n_c, n_theta) from
+    :func:`component_levels`."""
+    n_theta, n_f = log_s.shape
+    out = np.zeros((n_theta, n_f))
+    p_ref2 = P_REF * P_REF
+    ln10_10 = math.log(10.0) / 10.0
+    for i in range(n_theta):
+        j, v = _cell(theta_nodes, theta_eff_deg[i])
+        for b in range(n_f):
+            k, u = _cell(log_s_nodes, log_s[i, b])
+            one_u, one_v = 1.0 - u, 1.0 - v
+            for c in range(table.shape[0]):
+                t_c = (one_u * one_v * table[c, k, j] + u * one_v * table[c, k + 1, j]
+                       + one_u * v * table[c, k, j + 1] + u * v * table[c, k + 1, j + 1])
+                out[i, b] += p_ref2 * math.exp((levels[c, i] + t_c) * ln10_10)
+    return out
 
 
 def stone_mean_square_pressure(f, theta, jet_velocity, jet_T_total, jet_density, jet_area,
@@ -356,15 +373,11 @@ def stone_mean_square_pressure(f, theta, jet_velocity, jet_T_total, jet_density,
     theta = np.atleast_1d(np.asarray(theta, dtype=float))
     state = stone_state(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T_amb, c_amb,
                         flight_effect)
-    total = np.zeros(state.log_s.shape)
-    tables = [load_table(COMPONENTS[name].table) for name in components]
-    cell = None
-    if all(_same_grid(t, tables[0]) for t in tables):
-        cell = _bilinear_cell(tables[0], state.log_s, state.theta_eff_deg)
-    for name in components:
-        spl = component_band_levels(COMPONENTS[name], state, theta, jet_density, jet_area,
-                                    flight_mach, rho_amb, c_amb, distance, flight_effect, cell)
-        total += P_REF**2 * np.exp(spl * (math.log(10.0) / 10.0))   # 10^(spl/10), faster
+    levels = np.stack([component_levels(COMPONENTS[name], state, theta, jet_density, jet_area,
+                                        flight_mach, rho_amb, c_amb, distance, flight_effect)
+                       for name in components])
+    total = _band_mean_square(state.log_s, state.theta_eff_deg, levels,
+                              *_component_tables(tuple(components)))
     if flight_effect == "sae_arp876":
         from .sae_arp876 import forward_velocity_index
         vr = state.jet_velocity_ratio

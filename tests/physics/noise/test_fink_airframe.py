@@ -37,9 +37,11 @@ def test_spectra_sum_to_one():
     """Each Fink spectrum sums to 1 over 1/3-octave bands (0.1-decade Strouhal steps), the
     normalisation of eq. 1: tolerance 0.012."""
     S = 10 ** (np.arange(-60, 61) / 10)
-    sums = [fa._trailing_edge(S, False).sum(), fa._trailing_edge(S, True).sum(),
-            fa.flap_spectrum(S, 1).sum(), fa.flap_spectrum(S, 3).sum(),
-            *[g.sum() for g in fa.gear_spectra(S, 2) + fa.gear_spectra(S, 4)]]
+    trailing_edge, flap, gear = (np.vectorize(fn) for fn in
+                                 (fa._trailing_edge, fa.flap_spectrum, fa.gear_spectra))
+    sums = [trailing_edge(S, False).sum(), trailing_edge(S, True).sum(),
+            flap(S, 1).sum(), flap(S, 3).sum(),
+            *[g.sum() for g in gear(S, 2) + gear(S, 4)]]
     np.testing.assert_allclose(sums, 1.0, atol=0.012)
 
 
@@ -83,8 +85,56 @@ def test_gear_spectrum_shape():
     """Two-wheel gear wheel spectrum F = 13.59 S^2 (12.5 + S^2)^-2.25 peaks where dF/dS = 0:
     2 (12.5 + S^2) = 4.5 S^2, S^2 = 10 (analytical; tolerance 1e-3)."""
     S = np.linspace(0.5, 10, 20001)
-    w, _ = fa.gear_spectra(S, 2)
+    w, _ = np.vectorize(fa.gear_spectra)(S, 2)
     assert S[np.argmax(w)] == pytest.approx(math.sqrt(10.0), abs=1e-3)
+
+
+def test_spectrum_matches_hand_evaluation_of_eq_1():
+    """Every component at three (theta, phi) pairs and two bands against eq. 1 written out
+    here term by term (Zorumski 1982 sec. 8.8 eqs. 1, 5, 7, 8, 10-29 as in the module
+    docstring; rounding tolerance 1e-12 relative)."""
+    m0, flap, gear = 0.3, 0.35, 0.6
+    c0 = math.sqrt(1.4 * 287.05287 * T0)
+    rho0 = P0 / (287.05287 * T0)
+    bw = GEOM.wing_span
+    mu = 1.458e-6 * T0**1.5 / (T0 + 110.4)
+
+    def te(area, span, azimuth, fe, th):
+        d = 0.37 * area / span**2 * (rho0 * m0 * c0 * area / (mu * span)) ** -0.2
+        x = 10 * fe * d * span / (m0 * c0)
+        return (4.464e-5 * m0**5 * d * (span / bw) ** 2 * 4 * azimuth * math.cos(th / 2) ** 2
+                * 0.613 * x**4 * (x**1.5 + 0.5) ** -4)
+
+    for th, ph in ((0.4, 0.0), (1.7, 0.9), (2.9, math.pi / 2)):
+        for f in (100.0, 2000.0):
+            fe = f * (1 - m0 * math.cos(th))
+            total = (te(GEOM.wing_area, bw, math.cos(ph) ** 2, fe, th)
+                     + te(GEOM.horizontal_tail_area, GEOM.horizontal_tail_span,
+                          math.cos(ph) ** 2, fe, th)
+                     + te(GEOM.vertical_tail_area, GEOM.vertical_tail_span,
+                          math.sin(ph) ** 2, fe, th))
+            S = fe * GEOM.flap_area / (m0 * GEOM.flap_span * c0)
+            F = 0.0480 * S if S < 2 else (0.1406 * S**-0.55 if S <= 20 else 216.49 * S**-3)
+            assert GEOM.flap_slots < 3
+            total += (2.787e-4 * m0**6 * GEOM.flap_area / bw**2 * math.sin(flap) ** 2 * F * 3
+                      * (math.sin(flap) * math.cos(th)
+                         + math.cos(flap) * math.sin(th) * math.cos(ph)) ** 2)
+            for n, wheels, d, length in (
+                    (GEOM.main_gear_count, GEOM.main_gear_wheels, GEOM.main_gear_tire_diameter,
+                     GEOM.main_gear_strut_length),
+                    (GEOM.nose_gear_count, GEOM.nose_gear_wheels, GEOM.nose_gear_tire_diameter,
+                     GEOM.nose_gear_strut_length)):
+                assert wheels <= 2
+                S = fe * d / (m0 * c0)
+                total += gear * n * (
+                    4.349e-4 * m0**6 * wheels * (d / bw) ** 2 * 1.5 * math.sin(th) ** 2
+                    * 13.59 * S**2 * (12.5 + S**2) ** -2.25
+                    + 2.753e-4 * m0**6 * (d / bw) ** 2 * (length / d) * 3 * math.sin(th) ** 2
+                    * math.sin(ph) ** 2 * 5.325 * S**2 / (30 + S**8))
+            expected = ((rho0 * c0**2) ** 2 * bw**2 * total
+                        / (4 * math.pi * (1 - m0 * math.cos(th)) ** 4))
+            got = fa.fink_airframe_spectrum([f], [th], GEOM, m0, T0, P0, flap, gear, ph)
+            assert got[0, 0] == pytest.approx(expected, rel=1e-12)
 
 
 def test_gear_and_flap_switch_off():
