@@ -51,13 +51,42 @@ def _pyplot():
     return plt
 
 
+#: Resolution of the PNG figures [dots per inch] and the margin around their content [in].
+DPI = 120
+PAD_INCHES = 0.1
+
+
 def _save(fig, path: Path) -> Path:
+    """Write ``fig`` to ``path`` (:func:`_write_png`) and close it."""
     from ..results import atomic_open
 
     with atomic_open(path, "wb") as f:
-        fig.savefig(f, format="png", dpi=120, bbox_inches="tight")
+        _write_png(fig, f)
     _pyplot().close(fig)
     return path
+
+
+def _write_png(fig, f) -> None:
+    """Write ``fig`` as a PNG cropped to its content plus PAD_INCHES into the binary file f.
+
+    The figure is laid out and rendered once and the image cropped to its tight bounding box:
+    the picture ``savefig(bbox_inches="tight")`` writes, which lays the whole figure out a
+    second time only to find that box.  Where the content reaches beyond the figure, savefig
+    itself writes it (it enlarges the canvas)."""
+    from PIL import Image
+
+    fig.set_dpi(DPI)
+    fig.canvas.draw()
+    box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(PAD_INCHES)
+    width, height = fig.get_size_inches()
+    if box.x0 >= 0.0 and box.y0 >= 0.0 and box.x1 <= width and box.y1 <= height:
+        rgba = np.asarray(fig.canvas.buffer_rgba())
+        rows = rgba.shape[0]
+        x0, x1 = (int(round(v * DPI)) for v in (box.x0, box.x1))
+        y0, y1 = (rows - int(round(v * DPI)) for v in (box.y1, box.y0))
+        Image.fromarray(rgba[y0:y1, x0:x1]).save(f, format="png")
+    else:
+        fig.savefig(f, format="png", dpi=DPI, bbox_inches="tight", pad_inches=PAD_INCHES)
 
 
 def _map_size(x, y, width=11.0):
@@ -527,7 +556,7 @@ def _warm_up() -> None:
     ax.set_xlabel("x [s]")
     ax.legend()
     fig.suptitle("warm-up")
-    fig.savefig(io.BytesIO(), format="png", dpi=120, bbox_inches="tight")
+    _write_png(fig, io.BytesIO())
     plt.close(fig)
 
 
