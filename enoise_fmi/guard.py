@@ -420,6 +420,21 @@ class GuardedSlave(Fmi2Slave):
         vrs = list(vrs)
         if self._fmi_state == "initialization" and self.init_preview and self._preview_dirty:
             self._preview()
+        # the getters of a list of value references, once all are known variables of this
+        # kind (the master asks for the same lists every step); else (or when a getter
+        # raises) each is looked up and reported below
+        key = (tuple(vrs), kind)
+        getters = self.__dict__.setdefault("_getters", {}).get(key)
+        if getters is None:
+            known = all(isinstance(self.vars.get(vr) if isinstance(vr, int) else None, kind)
+                        for vr in vrs)
+            getters = self._getters[key] = ([self.vars[vr].getter for vr in vrs] if known
+                                            else False)
+        if getters:
+            try:
+                return [convert(getter()) for getter in getters]
+            except Exception:  # noqa: BLE001 - reported per variable below
+                pass
         out = []
         for vr in vrs:
             var = self.vars.get(vr) if isinstance(vr, int) else None
@@ -437,6 +452,24 @@ class GuardedSlave(Fmi2Slave):
 
     def _set(self, vrs, values, kind, what):
         vrs, values = list(vrs), list(values)
+        # the setters of a list of value references in this state, once each is a variable
+        # of this kind that may be set now (the master sets the same inputs every step);
+        # else (or when a setter raises) each is checked and reported below
+        key = (tuple(vrs), kind, self._fmi_state)
+        setters = self.__dict__.setdefault("_setters", {}).get(key)
+        if setters is None:
+            setters = self._setters[key] = self._setters_of(vrs, kind)
+        if setters and len(values) == len(vrs):
+            try:
+                for setter, value in zip(setters[0], values):
+                    setter(value)
+            except Exception:  # noqa: BLE001 - reported per variable below
+                pass
+            else:
+                if vrs:
+                    self._preview_dirty = True
+                self._inputs_set.update(setters[1])
+                return
         for vr, value in zip(vrs, values):
             var = self.vars.get(vr) if isinstance(vr, int) else None
             if not isinstance(var, kind):
@@ -461,6 +494,19 @@ class GuardedSlave(Fmi2Slave):
             self._preview_dirty = True
             if self._fmi_state == "stepping" and var.causality == Fmi2Causality.input:
                 self._inputs_set.add(vr)
+
+    def _setters_of(self, vrs, kind):
+        """(setters, the inputs among them while stepping) of ``vrs`` when every one is a
+        settable variable of ``kind`` that may be set in the current state, else False."""
+        setters, inputs = [], []
+        for vr in vrs:
+            var = self.vars.get(vr) if isinstance(vr, int) else None
+            if not isinstance(var, kind) or var.setter is None or self._set_refusal(var):
+                return False
+            setters.append(var.setter)
+            if self._fmi_state == "stepping" and var.causality == Fmi2Causality.input:
+                inputs.append(vr)
+        return setters, tuple(inputs)
 
     def _set_refusal(self, var) -> str | None:
         """Why ``var`` may not be set in the current state (FMI 2.0 section 4.2.4), or None."""
