@@ -139,13 +139,20 @@ _CHILD = textwrap.dedent("""
     import json, sys
     import numpy as np
     from enoise.flight import aero_hifi
-    from enoise.noise import compiled, kernel
+    from enoise.noise import compiled, fink_airframe, kernel, stone_jet_mixing
     from tests_child_setup import run
     run(kernel)
     aero_hifi.coefficients(0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 100.0, 0.1)
+    f, theta = np.array([500.0, 1000.0]), np.array([0.5, 2.0])
+    fink_airframe.fink_airframe_spectrum(f, theta, fink_airframe.f16_geometry(), 0.3, 288.15,
+                                         101325.0, 0.3, 1.0)
+    stone_jet_mixing.stone_mean_square_pressure(f, theta, 500.0, 700.0, 0.5, 0.3, 0.3, 288.15,
+                                                1.225, 340.3)
     stats = {name: [len(f.stats.cache_hits), len(f.stats.cache_misses)]
              for name, f in (("source_levels", compiled.source_levels),
-                             ("aero", aero_hifi._scalar_compiled))}
+                             ("aero", aero_hifi._scalar_compiled),
+                             ("airframe", fink_airframe._spectra_compiled),
+                             ("jet", stone_jet_mixing._band_mean_square))}
     print(json.dumps({"file": compiled.__file__, "cache": compiled.cache_dir(), "stats": stats}))
 """)
 
@@ -172,7 +179,7 @@ def _files(root: Path) -> set:
 
 def test_compile_cache_outside_a_read_only_package(tmp_path):
     """The package copied to two fresh folders, made read-only (as an extracted FMU without
-    write access); the noise kernel and the flight model's compiled aerodynamics: the first process compiles and writes its cache only into the cache folder
+    write access); the noise kernel, the compiled airframe and jet-mixing spectra and the flight model's compiled aerodynamics: the first process compiles and writes its cache only into the cache folder
     ($ENOISE_NUMBA_CACHE_DIR/...), nothing into the package; the second, from the other
     folder, loads from that cache (cache hits, no compilation)."""
     repo = Path(__file__).resolve().parents[3]
@@ -203,6 +210,6 @@ def test_compile_cache_outside_a_read_only_package(tmp_path):
     first, second = outs
     assert first["cache"] == second["cache"] and first["cache"].startswith(str(cache))
     assert any(p.suffix == ".nbi" for p in Path(first["cache"]).iterdir())
-    for name in ("source_levels", "aero"):
+    for name in ("source_levels", "aero", "airframe", "jet"):
         hits, misses = second["stats"][name]
         assert hits >= 1 and misses == 0, second["stats"]
