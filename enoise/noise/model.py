@@ -1008,7 +1008,7 @@ class NoiseModel:
             self._obs_OASPL.append(metrics.level_from_energy(total_p2.sum(axis=1) / P_REF**2))
             self._obs_band_levels.append(band_levels)
         self._t_emission.append(float(t))
-        self._check_completion(t, source, table_s.total_table(), table_p, final_segment)
+        self._check_completion(t, source, table_s, table_p, final_segment)
 
     def _presample(self, terms, position, axis):
         """The terms with each spectrum function evaluated once, at the source table's
@@ -1297,14 +1297,16 @@ class NoiseModel:
             self._final_since = t
         return self._final_since
 
-    def _check_completion(self, t, source: SourceState, table_s, table_p,
+    def _check_completion(self, t, source: SourceState, terms: SourceTerms, table_p,
                           final_segment: bool) -> None:
         """Footprint-completion test (enoise.noise.footprint_completion), once per second of
-        emission time in the final segment; latched once true."""
+        emission time in the final segment; latched once true.  ``terms``: the step's source
+        table (its upper bound over azimuth, ``total_table``, is formed only in that segment)."""
         if not final_segment:
             self._final_source_window.clear()
             self._final_since = None
             return
+        table_s = terms.total_table()
         # the source bound: the largest band levels of the final segment's last
         # SOURCE_WINDOW seconds (the segment is taken as steady: never louder than that)
         window = self._final_source_window
