@@ -566,8 +566,10 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 
 #: Terms N of the rational approximation of w(z) (Weideman 1994, below).
 FADDEEVA_TERMS = 32
-#: |z|^2 from which the asymptotic series of w(z) is used (|z| >= 20).
+#: |z|^2 from which the asymptotic series of w(z) is used: to n = 6 from |z| = 20, to n = 13
+#: from |z| = 8 (the first term left out, (2n - 1)!! / (2 |z|^2)^n, below 1e-15 at both).
 FADDEEVA_ASYMPTOTIC_Z2 = 400.0
+FADDEEVA_ASYMPTOTIC_NEAR_Z2 = 64.0
 
 
 def _weideman_coefficients(n: int):
@@ -586,6 +588,8 @@ def _weideman_coefficients(n: int):
 
 
 _WEIDEMAN_A, _WEIDEMAN_L = _weideman_coefficients(FADDEEVA_TERMS)
+#: (2n - 1)!! / 2^n for n = 13 .. 0 (Horner order) of the asymptotic series
+_ASYMPTOTIC_NEAR = np.array([math.prod(range(1, 2 * n, 2)) / 2.0**n for n in range(13, -1, -1)])
 _INV_SQRT_PI = 1.0 / math.sqrt(math.pi)
 
 
@@ -593,21 +597,29 @@ _INV_SQRT_PI = 1.0 / math.sqrt(math.pi)
 def faddeeva(z):
     """The Faddeeva function w(z) = exp(-z^2) erfc(-i z) [-], complex z.
 
-    Upper half-plane: for |z| < 20 Weideman's rational series with N = 32 terms
+    Upper half-plane: for |z| < 8 Weideman's rational series with N = 32 terms
     (J. A. C. Weideman, SIAM J. Numer. Anal. 31(5), 1994, pp. 1497-1518: w(z) =
     2 p(Z) / (L - i z)^2 + 1 / (sqrt(pi) (L - i z)), Z = (L + i z) / (L - i z), p the
     polynomial of the a_n of :func:`_weideman_coefficients`, L = sqrt(N / sqrt 2)),
     beyond it the asymptotic series w(z) ~ i / (sqrt(pi) z) sum_n (2n - 1)!! / (2 z^2)^n
-    (Abramowitz & Stegun 7.1.23) to n = 6 (truncation error < 1e-15 relative at |z| = 20);
+    (Abramowitz & Stegun 7.1.23) to n = 13 for 8 <= |z| < 20 and to n = 6 from |z| = 20
+    (truncation error < 1e-15 relative at |z| = 8 and 20);
     lower half-plane by w(z) = 2 exp(-z^2) - w(-z) (A&S 7.1.11).  Against
     scipy.special.wofz: relative error below 1e-12
     (tests/physics/noise/test_ground_compiled.py)."""
     upper = z.imag >= 0.0
     zu = z if upper else -z
-    if zu.real * zu.real + zu.imag * zu.imag >= FADDEEVA_ASYMPTOTIC_Z2:
+    z2 = zu.real * zu.real + zu.imag * zu.imag
+    if z2 >= FADDEEVA_ASYMPTOTIC_Z2:
         u = 1.0 / (zu * zu)
         series = 1.0 + u * (0.5 + u * (0.75 + u * (1.875 + u * (6.5625 + u * (
             29.53125 + u * 162.421875)))))
+        v = 1j * _INV_SQRT_PI * series / zu
+    elif z2 >= FADDEEVA_ASYMPTOTIC_NEAR_Z2:
+        u = 1.0 / (zu * zu)
+        series = 0.0j
+        for c in _ASYMPTOTIC_NEAR:
+            series = series * u + c
         v = 1j * _INV_SQRT_PI * series / zu
     else:
         iz = 1j * zu

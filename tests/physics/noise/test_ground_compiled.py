@@ -29,12 +29,15 @@ def _faddeeva_array(z):
 
 
 def test_faddeeva_matches_scipy_over_the_plane():
+    """w(z) against scipy.special.wofz on 200,000 points of the plane and at the boundaries
+    of its three forms (|z| = 8 and 20): relative error below 1e-12."""
     rng = np.random.default_rng(7)
     r = 10.0 ** rng.uniform(-3.0, 3.7, 200_000)
     angle = rng.uniform(-0.45 * np.pi, 1.45 * np.pi, r.size)
     z = r * np.exp(1j * angle)
     z = z[z.imag > -5.0]          # below, exp(-z^2) overflows for large |z| in both
-    z = np.concatenate([z, [0.0j, 1e-9 + 0j, 20.0 + 0j, 20j, -20j + 0.1, 19.999 + 0.3j]])
+    z = np.concatenate([z, [0.0j, 1e-9 + 0j, 20.0 + 0j, 20j, -20j + 0.1, 19.999 + 0.3j,
+                            8.0 + 0j, 8j, -8j + 0.1, 7.999 + 0.01j, -8.0 + 1e-3j]])
     reference = special.wofz(z)
     relative = np.abs(_faddeeva_array(z) - reference) / np.abs(reference)
     assert relative.max() < 1e-12, relative.max()
