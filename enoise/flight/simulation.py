@@ -621,15 +621,32 @@ class F16Model:
             return
         required = s["drag"] + self.airframe.mass * G0 * s["vh"] / s["V_t"]
         self.thrust_required = max(required, 0.0)
-        self._stage1 = None
         if self._mode.throttle_mode == "auto_thrust":
+            self._stage1 = self._with_thrust_loop_rate(self._stage1)
             return
+        self._stage1 = None
         alt = self.h_runway + max(s["h"], 0.0)
         mach = s["Mach"]
         idle, _, t_max = self.engine.thrust_limits(alt, mach)
         required = min(max(required, idle), t_max)
         self.throttle_feedforward = self.engine.throttle_for_thrust(required, alt, mach)
         self._stage1 = None  # the cached first stage used the previous feedforward
+
+    def _with_thrust_loop_rate(self, stage1):
+        """The kept first RK4 stage (``_signals``) for a new ``thrust_required``: of the
+        derivative only the auto-thrust integrator's rate depends on it (the throttle is its
+        integrator's value), so that entry is evaluated again, as :meth:`_controls` does, at
+        the stage's state, thrust input and V_cas; None stays None."""
+        if stage1 is None or stage1[2] is not self._mode or stage1[4] != self._state_version:
+            return None
+        dx, ratio, mode, thrust_input, version = stage1
+        _, d_thr = ap.auto_thrust(self.signals["V_cas"], mode.V_ref, thrust_input,
+                                  float(self.x[I_THROTTLE]), mode.throttle,
+                                  self.thrust_required, self._mass_props[0], self.thrust_slope,
+                                  self.params.gains)
+        dx = list(dx)
+        dx[I_THROTTLE] = d_thr
+        return (dx, ratio, mode, thrust_input, version)
 
     def flight_path_errors(self, h_ref: float):
         s = self.signals
