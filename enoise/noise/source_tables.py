@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from ..data import read_table  # noqa: F401  (the package's one table reader, re-exported)
+from ..errors import ModelRangeError
 
 
 def check_spectrum_arguments(source: str, f, theta) -> tuple[np.ndarray, np.ndarray]:
@@ -18,8 +19,6 @@ def check_spectrum_arguments(source: str, f, theta) -> tuple[np.ndarray, np.ndar
 
     Raises :class:`enoise.errors.ModelRangeError` naming ``source`` and the limit.
     """
-    from ..errors import ModelRangeError
-
     f = np.atleast_1d(np.asarray(f, dtype=float))
     theta = np.atleast_1d(np.asarray(theta, dtype=float))
     if f.ndim != 1 or theta.ndim != 1 or f.size == 0 or theta.size == 0:
@@ -38,8 +37,6 @@ def check_spectrum_arguments(source: str, f, theta) -> tuple[np.ndarray, np.ndar
 def finite_number(source: str, name: str, value, lower=None, upper=None,
                   lower_inclusive=True) -> float:
     """``value`` as a finite float within [lower, upper]; else ModelRangeError naming it."""
-    from ..errors import ModelRangeError
-
     try:
         v = float(value)
     except (TypeError, ValueError):
