@@ -552,7 +552,10 @@ class GuardedSlave(Fmi2Slave):
     _NOT_STATE = frozenset({"vars", "instance_name", "resources", "visible", "log_queue", "guid",
                             "author", "license", "version", "copyright", "modelName",
                             "description", "default_experiment", "_recent", "_previewing",
-                            "_init_depth", "_range_checks"})
+                            "_init_depth", "_range_checks",
+                            # accessor caches of _get / _set: closures over this instance (a
+                            # copy would read and set a copy of it)
+                            "_getters", "_setters"})
 
     def _get_fmu_state(self):
         """fmi2GetFMUstate: a deep copy of every attribute of the instance (registered
