@@ -76,6 +76,9 @@ K_CONVENTIONAL = 4.464e-5
 K_CLEAN = 7.075e-6
 SOFT_MACH_MAX = 0.5
 SOFT_FLAP_MAX = math.radians(60.0)
+#: Component kinds of the compiled sum (_spectra_compiled): a trailing edge radiating as
+#: cos^2 phi (wing, horizontal tail) or as sin^2 phi (vertical tail), the flaps, a gear.
+_EDGE, _FIN_EDGE, _FLAPS, _GEAR = 0.0, 1.0, 2.0, 3.0
 
 
 @dataclass(frozen=True)
@@ -250,14 +253,14 @@ def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_a
     rho0 = p0 / (R_AIR * t0)
     bw = geometry.wing_span
     k_te = K_CLEAN if geometry.aerodynamically_clean else K_CONVENTIONAL
-    # per component: (Pi*, S / f_e, kind, flag); kinds: 0 wing or tailplane trailing edge
-    # (D ~ cos^2 phi), 1 fin trailing edge (sin^2 phi), 2 flaps, 3 gear
+    # per component: (Pi*, S / f_e, kind, flag, Pi* of the strut); the flag is the delta
+    # wing's (trailing edges), the slot count (flaps) or the wheel count (gear)
     rows = []
-    surfaces = (("wing", geometry.wing_area, geometry.wing_span, 0, geometry.delta_wing),
+    surfaces = (("wing", geometry.wing_area, geometry.wing_span, _EDGE, geometry.delta_wing),
                 ("horizontal_tail", geometry.horizontal_tail_area, geometry.horizontal_tail_span,
-                 0, False),
-                ("vertical_tail", geometry.vertical_tail_area, geometry.vertical_tail_span, 1,
-                 geometry.delta_wing))
+                 _EDGE, False),
+                ("vertical_tail", geometry.vertical_tail_area, geometry.vertical_tail_span,
+                 _FIN_EDGE, geometry.delta_wing))
     for name, area, span, kind, delta in surfaces:
         if name in components:
             d_star = trailing_edge_thickness(area, span, m0, t0, p0)  # delta/b_x
@@ -266,7 +269,7 @@ def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_a
     if "flaps" in components and flap > 0.0:
         k = 2.787e-4 if geometry.flap_slots < 3 else 3.509e-4
         rows.append((k * m0**6 * geometry.flap_area / bw**2 * math.sin(flap) ** 2,
-                     geometry.flap_area / (m0 * geometry.flap_span * c0), 2,
+                     geometry.flap_area / (m0 * geometry.flap_span * c0), _FLAPS,
                      float(geometry.flap_slots), 0.0))
     gears = (("main_gear", geometry.main_gear_count, geometry.main_gear_wheels,
               geometry.main_gear_tire_diameter, geometry.main_gear_strut_length),
@@ -277,7 +280,7 @@ def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_a
             k_wheel = 4.349e-4 if wheels <= 2 else 3.414e-4
             p_wheel = k_wheel * m0**6 * wheels * (d / bw) ** 2
             p_strut = 2.753e-4 * m0**6 * (d / bw) ** 2 * (length / d)
-            rows.append((g * count * p_wheel, d / (m0 * c0), 3, float(wheels),
+            rows.append((g * count * p_wheel, d / (m0 * c0), _GEAR, float(wheels),
                          g * count * p_strut))
     out = _spectra_compiled(f, theta, np.asarray(phis, dtype=float), m0,
                             (rho0 * c0 * c0) ** 2 * bw**2 / (4.0 * np.pi),
@@ -289,9 +292,9 @@ def fink_airframe_spectra(f, theta, geometry: AirframeGeometry, flight_mach, T_a
 @njit(cache=True, nogil=True)
 def _spectra_compiled(f, theta, phis, flight_mach, scale, rows, sin_flap, cos_flap):
     """The sum of eq. 1 over the components ``rows`` (Pi*, S / f_e, kind, flag, Pi*_strut;
-    kinds and flags as built by :func:`fink_airframe_spectra`), shape (n_phi, n_theta, n_f)
-    [Pa^2 at 1 m]: each (theta, f) pair's Doppler factor, Strouhal number, band shape and
-    directivity in one loop."""
+    kinds _EDGE .. _GEAR, rows as built by :func:`fink_airframe_spectra`), shape
+    (n_phi, n_theta, n_f) [Pa^2 at 1 m]: each (theta, f) pair's Doppler factor, Strouhal
+    number, band shape and directivity in one loop."""
     n_phi, n_theta, n_f = phis.size, theta.size, f.size
     out = np.zeros((n_phi, n_theta, n_f))
     cos2 = np.empty(n_phi)
@@ -310,22 +313,22 @@ def _spectra_compiled(f, theta, phis, flight_mach, scale, rows, sin_flap, cos_fl
         for c in range(rows.shape[0]):
             power, s_per_f, kind, flag, power_strut = rows[c]
             for p in range(n_phi):
-                if kind == 0.0:
+                if kind == _EDGE:
                     directivity[p] = 4.0 * cos2[p] * cos_half2
-                elif kind == 1.0:
+                elif kind == _FIN_EDGE:
                     directivity[p] = 4.0 * sin2[p] * cos_half2
-                elif kind == 2.0:
+                elif kind == _FLAPS:
                     directivity[p] = 3.0 * (sin_flap * ct + cos_flap * st * cos1[p]) ** 2
             for j in range(n_f):
                 S = f[j] * doppler * s_per_f
-                if kind <= 1.0:
+                if kind == _EDGE or kind == _FIN_EDGE:
                     shape = _trailing_edge(S, flag != 0.0)
-                elif kind == 2.0:
+                elif kind == _FLAPS:
                     shape = flap_spectrum(S, flag)
                 else:
                     wheel, strut = gear_spectra(S, flag)
                 for p in range(n_phi):
-                    if kind <= 2.0:
+                    if kind != _GEAR:
                         out[p, i, j] += amplification * power * directivity[p] * shape
                     else:
                         out[p, i, j] += amplification * (power * 1.5 * st * st * wheel
