@@ -421,8 +421,8 @@ class GuardedSlave(Fmi2Slave):
         if self._fmi_state == "initialization" and self.init_preview and self._preview_dirty:
             self._preview()
         # the getters of a list of value references, once all are known variables of this
-        # kind (the master asks for the same lists every step); else (or when a getter
-        # raises) each is looked up and reported below
+        # kind (the master asks for the same lists every step); else, or when a getter
+        # raises, _get_checked looks each one up and reports it
         key = (tuple(vrs), kind)
         getters = self.__dict__.setdefault("_getters", {}).get(key)
         if getters is None:
@@ -430,11 +430,16 @@ class GuardedSlave(Fmi2Slave):
                         for vr in vrs)
             getters = self._getters[key] = ([self.vars[vr].getter for vr in vrs] if known
                                             else False)
-        if getters:
-            try:
-                return [convert(getter()) for getter in getters]
-            except Exception:  # noqa: BLE001 - reported per variable below
-                pass
+        if not getters:
+            return self._get_checked(vrs, kind, convert, what)
+        try:
+            return [convert(getter()) for getter in getters]
+        except Exception:  # noqa: BLE001 - reported per variable by the checked path
+            return self._get_checked(vrs, kind, convert, what)
+
+    def _get_checked(self, vrs, kind, convert, what):
+        """fmi2Get of each value reference on its own: an unknown reference or a failing
+        getter is logged and gives the placeholder value."""
         out = []
         for vr in vrs:
             var = self.vars.get(vr) if isinstance(vr, int) else None
@@ -454,32 +459,32 @@ class GuardedSlave(Fmi2Slave):
         vrs, values = list(vrs), list(values)
         # the setters of a list of value references in this state, once each is a variable
         # of this kind that may be set now (the master sets the same inputs every step);
-        # else (or when a setter raises) each is checked and reported below
+        # else, or when a setter raises, _set_checked checks and reports each one
         key = (tuple(vrs), kind, self._fmi_state)
         setters = self.__dict__.setdefault("_setters", {}).get(key)
         if setters is None:
             setters = self._setters[key] = self._setters_of(vrs, kind)
-        if setters and len(values) == len(vrs):
-            try:
-                for setter, value in zip(setters[0], values):
-                    setter(value)
-            except Exception:  # noqa: BLE001 - reported per variable below
-                pass
-            else:
-                if vrs:
-                    self._preview_dirty = True
-                self._inputs_set.update(setters[1])
-                return
+        if not setters or len(values) != len(vrs):
+            return self._set_checked(vrs, values, kind, what)
+        try:
+            for setter, value in zip(setters[0], values):
+                setter(value)
+        except Exception:  # noqa: BLE001 - reported per variable by the checked path
+            return self._set_checked(vrs, values, kind, what)
+        if vrs:
+            self._preview_dirty = True
+        self._inputs_set.update(setters[1])
+
+    def _set_checked(self, vrs, values, kind, what):
+        """fmi2Set of each value reference on its own: an unknown, refused or failing one is
+        logged and ignored, the others are set."""
         for vr, value in zip(vrs, values):
             var = self.vars.get(vr) if isinstance(vr, int) else None
             if not isinstance(var, kind):
                 self._log_error(f"{type(self).__name__}: fmi2Set{what}: value reference {vr!r} is "
                                 f"not a {what} variable of this FMU; ignored")
                 continue
-            key = (vr, self._fmi_state)   # the refusal depends on the variable and the state
-            refusals = self.__dict__.setdefault("_refusals", {})
-            why = refusals[key] if key in refusals else refusals.setdefault(
-                key, self._set_refusal(var))
+            why = self._set_refusal(var)
             if why is not None:
                 self._log_error(f"{type(self).__name__}: fmi2Set{what} {var.name} = {value!r} refused: {why}")
                 continue
