@@ -54,6 +54,9 @@ def _pyplot():
 #: Resolution of the PNG figures [dots per inch] and the margin around their content [in].
 DPI = 120
 PAD_INCHES = 0.1
+#: zlib level of the PNG files (lossless at every level): 3 writes a figure in about 60 % of
+#: the time of Pillow's default 6, for files about 10 % larger.
+PNG_COMPRESS_LEVEL = 3
 
 
 def _save(fig, path: Path) -> Path:
@@ -84,9 +87,11 @@ def _write_png(fig, f) -> None:
         rows = rgba.shape[0]
         x0, x1 = (int(round(v * DPI)) for v in (box.x0, box.x1))
         y0, y1 = (rows - int(round(v * DPI)) for v in (box.y1, box.y0))
-        Image.fromarray(rgba[y0:y1, x0:x1]).save(f, format="png")
+        Image.fromarray(rgba[y0:y1, x0:x1]).save(f, format="png",
+                                                  compress_level=PNG_COMPRESS_LEVEL)
     else:
-        fig.savefig(f, format="png", dpi=DPI, bbox_inches="tight", pad_inches=PAD_INCHES)
+        fig.savefig(f, format="png", dpi=DPI, bbox_inches="tight", pad_inches=PAD_INCHES,
+                    pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
 def _map_size(x, y, width=11.0):
