@@ -693,11 +693,11 @@ def _ground_effect_serial(k_sub, beta_sub, root_k, r1, r2, cos_incidence,
 
 
 def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_slice_width,
-                         phase_average):
+                         phase_average, parallel=True):
     """Ground-effect factor G [-] of points x bands, the sub-frequencies summed in order
     (enoise.noise.ground_reflection.ground_effect_factor, same formulas); on numba's threads
-    from GROUND_PARALLEL_POINTS points, on the calling thread below (the same result to the
-    bit: every row depends on its point alone).
+    from GROUND_PARALLEL_POINTS points when ``parallel``, else on the calling thread (the
+    same result to the bit: every row depends on its point alone).
 
     Parameters
     ----------
@@ -711,6 +711,9 @@ def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_s
         Half the relative width of a slice, (10^(1/(20 n_sub)) - 10^(-1/(20 n_sub))) / 2.
     phase_average : bool
         Integrate the interference phase over each slice (sinc coherence) or sample it.
+    parallel : bool
+        False: never on numba's threads (a caller that may run beside another parallel
+        region, e.g. the noise model's table thread).
 
     Returns
     -------
@@ -718,7 +721,7 @@ def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_s
     """
     out = np.empty((r1.shape[0], k_sub.shape[1]))
     root_k = (0.5 + 0.5j) * np.sqrt(k_sub)   # (1 + i)/2 sqrt(k): w = root_k sqrt(r2) (cos + beta)
-    driver = (_ground_effect_parallel if r1.shape[0] >= GROUND_PARALLEL_POINTS
+    driver = (_ground_effect_parallel if parallel and r1.shape[0] >= GROUND_PARALLEL_POINTS
               else _ground_effect_serial)
     driver(k_sub, beta_sub, root_k, r1, r2, cos_incidence, float(half_relative_slice_width),
            bool(phase_average), out)

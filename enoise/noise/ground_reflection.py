@@ -414,9 +414,10 @@ class BandGroundEffect:
         self.half_relative_slice_width = half_relative_slice_width(n_sub)
         self.phase_average = bool(phase_average)
 
-    def factor(self, r1, r2, cos_theta_incidence) -> np.ndarray:
+    def factor(self, r1, r2, cos_theta_incidence, parallel: bool = True) -> np.ndarray:
         """G [-] (n, n_bands) of the points: direct and image path r1, r2 [m] and cosine of
-        the angle of incidence, arrays (n,)."""
+        the angle of incidence, arrays (n,); ``parallel`` as in
+        :func:`enoise.noise.compiled.ground_effect_points`."""
         from .compiled import ground_effect_points
 
         r1 = np.ascontiguousarray(r1, dtype=float)
@@ -427,7 +428,8 @@ class BandGroundEffect:
         cos_theta = np.ascontiguousarray(np.broadcast_to(_check_cos(cos_theta_incidence),
                                                          r1.shape))
         return ground_effect_points(self.k_sub, self.beta_sub, r1, r2, cos_theta,
-                                    self.half_relative_slice_width, self.phase_average)
+                                    self.half_relative_slice_width, self.phase_average,
+                                    parallel)
 
 
 def exact_reflected_field(f, source_height, receiver_height, horizontal_distance, Z, c, n_per_segment: int = 32):

@@ -143,7 +143,7 @@ class Propagation:
         return known
 
 
-def ground_factor(prop: Propagation, r1, r2, cos_incidence) -> np.ndarray:
+def ground_factor(prop: Propagation, r1, r2, cos_incidence, parallel: bool = True) -> np.ndarray:
     """Band-averaged ground-effect factor ``G`` [-] per (point, band); ones without ground.
 
     Parameters
@@ -151,6 +151,8 @@ def ground_factor(prop: Propagation, r1, r2, cos_incidence) -> np.ndarray:
     prop : Propagation
     r1, r2, cos_incidence : ndarray, shape (n,)
         Direct and reflected path [m], cosine of the incidence angle from the normal.
+    parallel : bool
+        As in :func:`enoise.noise.compiled.ground_effect_points`.
 
     Returns
     -------
@@ -162,7 +164,7 @@ def ground_factor(prop: Propagation, r1, r2, cos_incidence) -> np.ndarray:
     n_bands = np.shape(prop.f)[0]
     if not prop.ground:
         return np.ones((r1.shape[0], n_bands))
-    return prop.ground_effect().factor(r1, r2, cos_incidence)
+    return prop.ground_effect().factor(r1, r2, cos_incidence, parallel)
 
 
 def check_far_field_distance(far_field_distance) -> float:
@@ -390,8 +392,8 @@ class PropagationTable:
 
 def tabulate_propagation(source_height: float, receiver_height: float, d_max: float,
                          prop: Propagation, n_nodes: int = 256,
-                         scale: float | None = None,
-                         far_field_distance: float = R_MIN) -> PropagationTable:
+                         scale: float | None = None, far_field_distance: float = R_MIN,
+                         parallel: bool = True) -> PropagationTable:
     """Tabulate spreading, absorption, ground effect and weighting against distance.
 
     Parameters
@@ -408,6 +410,8 @@ def tabulate_propagation(source_height: float, receiver_height: float, d_max: fl
     far_field_distance : float
         R [m] >= R_MIN: nodes whose direct distance is below R hold the level at
         direct distance R (module docstring).
+    parallel : bool
+        The ground effect on numba's threads (:func:`ground_factor`).
     """
     from .geometry import path_geometry
 
@@ -423,7 +427,7 @@ def tabulate_propagation(source_height: float, receiver_height: float, d_max: fl
                                       check_far_field_distance(far_field_distance))
     r1, r2, cos_inc = path_geometry(source_height, receiver_height, d)
     r1 = np.maximum(r1, R_MIN)
-    g = ground_factor(prop, r1, r2, cos_inc)
+    g = ground_factor(prop, r1, r2, cos_inc, parallel)
     level = (-20.0 * np.log10(r1)[:, None] - np.asarray(prop.alpha)[None, :] * r1[:, None]
              + _level_db(g) + np.asarray(prop.weighting)[None, :]).astype(np.float32)
     slope = np.zeros_like(level)

@@ -606,6 +606,7 @@ class NoiseModel:
         # the adaptive kernel's calls of a step run on a second thread while the co-simulation
         # goes on (comment "Concurrency" below); joined before anything reads their arrays
         self._kernel_thread = None
+        self._table_thread = None
         self._pending: list = []
         self._kernel_failure = None
         self._source_cache: dict = {}
@@ -702,12 +703,13 @@ class NoiseModel:
         self._warning_cache = (inputs, tuple(out))
         return out
 
-    def _propagation_table(self, source: SourceState):
+    def _propagation_table(self, source: SourceState, parallel: bool = True):
         """Propagation table for the source height, reused while the height is unchanged
         (ground roll) and the grid stays within its distance range (exact reuse: the table
         depends only on the heights, the band data and its distance range).  With adaptive
         receiver sampling also while the height stays within HEIGHT_REUSE_RTOL of the table's
-        (the table's own height then also divides out its spreading, :func:`term_table`)."""
+        (the table's own height then also divides out its spreading, :func:`term_table`).
+        ``parallel``: its ground effect on numba's threads (:func:`tabulate_propagation`)."""
         d_max = float(np.max(np.hypot(self._corners[0] - source.x, self._corners[1] - source.y)))
         cached = self._table_cache
         if cached is not None and d_max <= cached[1]:
@@ -719,7 +721,8 @@ class NoiseModel:
         d_cover = 1.25 * d_max + 10.0
         table = tabulate_propagation(source.h, self.params.receiver_height, d_cover,
                                      self.propagation, self.params.n_distance,
-                                     far_field_distance=self.params.far_field_distance)
+                                     far_field_distance=self.params.far_field_distance,
+                                     parallel=parallel)
         self._table_cache = (source.h, d_cover, table)
         return table
 
@@ -940,8 +943,14 @@ class NoiseModel:
             if float(np.linalg.norm(velocity)) >= self.sound_speed:
                 raise ModelRangeError("compiled kernel: a source at or above the speed of sound "
                                       "(Doppler factor <= 0)")
-            if self._adaptive:   # the kernel's tables are built on its thread (Concurrency)
-                fused = functools.partial(self._compiled_inputs, source, table_s, axis, down)
+            if self._adaptive:   # the kernel's tables are built on their thread (Concurrency)
+                if self._table_thread is None:
+                    from concurrent.futures import ThreadPoolExecutor
+
+                    self._table_thread = ThreadPoolExecutor(
+                        1, thread_name_prefix="enoise-noise-tables")
+                fused = self._table_thread.submit(self._compiled_inputs, source, table_s, axis,
+                                                  down, False).result
             else:
                 fused, table_p = self._compiled_inputs(source, table_s, axis, down)
             lv = ll = None
@@ -1020,12 +1029,12 @@ class NoiseModel:
                      if p.observers.count else np.zeros(0))
         return [(s, c, _Presampled(fn, theta_table, theta_obs)) for s, c, fn in terms]
 
-    def _compiled_inputs(self, source: SourceState, table_s, axis, down):
+    def _compiled_inputs(self, source: SourceState, table_s, axis, down, parallel=True):
         """(CompiledInputs, propagation table) of a step: the propagation table
-        (:meth:`_propagation_table`), the term table (kept while both tables are) and the
-        geometry scalars, checked to cover the grid."""
+        (:meth:`_propagation_table`, ``parallel`` as there), the term table (kept while both
+        tables are) and the geometry scalars, checked to cover the grid."""
         p = self.params
-        table_p = self._propagation_table(source)
+        table_p = self._propagation_table(source, parallel)
         term = self._term_cache
         if term is None or term[0] is not table_s or term[1] is not table_p:
             r_far = float(np.float32(p.far_field_distance))  # as compiled_inputs
@@ -1121,21 +1130,28 @@ class NoiseModel:
         self._last_inputs = (fused, float(t), float(dt), phase)
         return self._run_calls(calls)
 
-    # Concurrency.  With adaptive receiver sampling the kernel's part of a step (_adaptive_job:
-    # the propagation and term tables, compiled.adaptive_step, compiled without the GIL) runs
-    # on one second thread while this thread goes on with the observers, the co-simulation
-    # with the flight and engine steps and the next step's source table and observer levels.
-    # Up to KERNEL_QUEUE steps' calls are queued there, in order: a step joins the older ones
-    # before it touches an accumulator, and the completion test, result(), finish(), wait(),
-    # pickling and the public grid properties join them all first.  While the last queued step
-    # may still run, this thread only records the new step in the schedules (a new index of
-    # their running sums; the job took its own index when its step was recorded) and may
-    # create a new phase's accumulators.  The calls read and write only the tables' caches,
+    # Concurrency.  With adaptive receiver sampling the kernel's part of a step runs on two
+    # more threads while this one goes on with the observers, the co-simulation with the
+    # flight and engine steps and the next step's source table and observer levels: the
+    # step's tables (_compiled_inputs: the propagation and term tables, numpy's matrix product
+    # and the compiled ground effect, which release the GIL) on a table thread, submitted as
+    # soon as the step's source table exists, and its calls (_adaptive_job:
+    # compiled.adaptive_step, compiled without the GIL) on the kernel thread, which first
+    # waits for the step's tables.  The tables of step n + 1 are built while the calls of step
+    # n run (measured on the take-off's climb at 50 m: the kernel thread spent 5.8 of its
+    # 10.4 busy seconds on the tables).  Each thread takes its steps in order.  Up to
+    # KERNEL_QUEUE steps' calls are queued, in order: a step joins the older ones before it
+    # touches an accumulator, and the completion test, result(), finish(), wait(), pickling
+    # and the public grid properties join them all first (a joined step's tables are built).
+    # While the last queued step may still run, this thread only records the new step in the
+    # schedules (a new index of their running sums; the job took its own index when its step
+    # was recorded) and may create a new phase's accumulators.  The table thread alone reads
+    # and writes the tables' caches until the steps are joined; the calls read and write only
     # the grid and line accumulators, the accumulators of phases already begun and the
     # schedules' receiver state, which nothing else touches in between, so results are those
-    # of running them in place, to the bit.  This thread's own compiled calls there (the
-    # observers' ground effect, a few points) stay on it (compiled.GROUND_PARALLEL_POINTS):
-    # no two parallel regions at once.
+    # of running them in place, to the bit.  One parallel region at a time: the kernel's calls
+    # are the only one; the table thread's ground effect and this thread's (the observers', a
+    # few points: compiled.GROUND_PARALLEL_POINTS) run serially on their threads.
 
     def _submit(self, job, step_index: int) -> None:
         from concurrent.futures import ThreadPoolExecutor
@@ -1177,6 +1193,7 @@ class NoiseModel:
         self.wait()
         state = self.__dict__.copy()
         state["_kernel_thread"] = None   # a thread is not copied; a copy starts its own
+        state["_table_thread"] = None
         state["_pending"] = []
         return state
 
@@ -1268,6 +1285,9 @@ class NoiseModel:
         if self._kernel_thread is not None:   # idle now; a later step starts another
             self._kernel_thread.shutdown(wait=True)
             self._kernel_thread = None
+        if self._table_thread is not None:
+            self._table_thread.shutdown(wait=True)
+            self._table_thread = None
 
     def _phase_accumulators(self, phase: int):
         """(grid, observer, line) GridMetrics of a phase, created at its first step."""
