@@ -54,8 +54,8 @@ def _pyplot():
 #: Resolution of the PNG figures [dots per inch] and the margin around their content [in].
 DPI = 120
 PAD_INCHES = 0.1
-#: zlib level of the PNG files (lossless at every level): 3 writes a figure in about 60 % of
-#: the time of Pillow's default 6, for files about 10 % larger.
+#: zlib level of the PNG files (lossless at every level): 3 encodes a 1440 x 780 figure in
+#: about 60 % of the time of Pillow's default 6 (29 against 47 ms), files about 10 % larger.
 PNG_COMPRESS_LEVEL = 3
 
 
