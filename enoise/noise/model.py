@@ -518,6 +518,22 @@ class _TableSpectrum:
         return self.power[i] * (1.0 - w) + self.power[i + 1] * w
 
 
+class _Built:
+    """A table built on the noise model's table thread (``future``) or already (``value``):
+    calling it returns the table, waiting for the thread if need be."""
+
+    def __init__(self, future=None, value=None):
+        self._future, self._value = future, value
+
+    def __call__(self):
+        if self._future is not None:
+            self._value, self._future = self._future.result(), None   # raises what fn raised
+        return self._value
+
+    def __getstate__(self):
+        return {"_future": None, "_value": self()}
+
+
 class _ObserverHistory:
     """The observers' samples as arrays growing by doubling, with the running maximum of LA
     and the running sum of exposure along the samples (for :meth:`NoiseModel.observer_levels`
@@ -703,13 +719,24 @@ class NoiseModel:
         self._warning_cache = (inputs, tuple(out))
         return out
 
-    def _propagation_table(self, source: SourceState, parallel: bool = True):
+    def _build(self, fn, *args, **kwargs) -> "_Built":
+        """``fn(*args, **kwargs)``, on the table thread with adaptive receiver sampling
+        (Concurrency, below), else now."""
+        if not self._adaptive:
+            return _Built(value=fn(*args, **kwargs))
+        if self._table_thread is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._table_thread = ThreadPoolExecutor(1, thread_name_prefix="enoise-noise-tables")
+        return _Built(self._table_thread.submit(fn, *args, **kwargs))
+
+    def _propagation_table(self, source: SourceState) -> "_Built":
         """Propagation table for the source height, reused while the height is unchanged
         (ground roll) and the grid stays within its distance range (exact reuse: the table
         depends only on the heights, the band data and its distance range).  With adaptive
         receiver sampling also while the height stays within HEIGHT_REUSE_RTOL of the table's
-        (the table's own height then also divides out its spreading, :func:`term_table`).
-        ``parallel``: its ground effect on numba's threads (:func:`tabulate_propagation`)."""
+        (the table's own height then also divides out its spreading, :func:`term_table`);
+        its ground effect is then serial, on the table thread (:meth:`_build`)."""
         d_max = float(np.max(np.hypot(self._corners[0] - source.x, self._corners[1] - source.y)))
         cached = self._table_cache
         if cached is not None and d_max <= cached[1]:
@@ -719,12 +746,24 @@ class NoiseModel:
                     cached[0], HEIGHT_REUSE_FLOOR):
                 return cached[2]
         d_cover = 1.25 * d_max + 10.0
-        table = tabulate_propagation(source.h, self.params.receiver_height, d_cover,
-                                     self.propagation, self.params.n_distance,
-                                     far_field_distance=self.params.far_field_distance,
-                                     parallel=parallel)
+        table = self._build(tabulate_propagation, source.h, self.params.receiver_height, d_cover,
+                            self.propagation, self.params.n_distance,
+                            far_field_distance=self.params.far_field_distance,
+                            parallel=not self._adaptive)
         self._table_cache = (source.h, d_cover, table)
         return table
+
+    def _term_table(self, table_s: SourceTerms, table_p: "_Built") -> "_Built":
+        """The compiled kernel's term table (:func:`term_table`) of a source and a propagation
+        table, kept while both are (:meth:`_build`)."""
+        term = self._term_cache
+        if term is None or term[0] is not table_s or term[1] is not table_p:
+            hs, hr = self._table_cache[0], self.params.receiver_height   # table_p's heights
+            r_far = float(np.float32(self.params.far_field_distance))  # as compiled_inputs
+            term = (table_s, table_p,
+                    self._build(lambda: term_table(hs, hr, table_s, table_p(), r_far)))
+            self._term_cache = term
+        return term[2]
 
     def step(self, t: float, dt: float, source: SourceState, jet: JetState, phase: int = 1,
              final_segment: bool = False, engine: EngineNoiseState | None = None,
@@ -943,19 +982,16 @@ class NoiseModel:
             if float(np.linalg.norm(velocity)) >= self.sound_speed:
                 raise ModelRangeError("compiled kernel: a source at or above the speed of sound "
                                       "(Doppler factor <= 0)")
-            if self._adaptive:   # the kernel's tables are built on their thread (Concurrency)
-                if self._table_thread is None:
-                    from concurrent.futures import ThreadPoolExecutor
-
-                    self._table_thread = ThreadPoolExecutor(
-                        1, thread_name_prefix="enoise-noise-tables")
-                fused = self._table_thread.submit(self._compiled_inputs, source, table_s, axis,
-                                                  down, False).result
+            prop = self._propagation_table(source)
+            tables = (prop, self._term_table(table_s, prop))
+            if self._adaptive:   # the rest on the kernel's threads (Concurrency)
+                fused = functools.partial(self._compiled_inputs, source, table_s, axis, down,
+                                          tables)
             else:
-                fused, table_p = self._compiled_inputs(source, table_s, axis, down)
+                fused, table_p = self._compiled_inputs(source, table_s, axis, down, tables)
             lv = ll = None
         else:
-            table_p = self._propagation_table(source)
+            table_p = self._propagation_table(source)()
             lv = grid_source_levels(self._grid_x, self._grid_y, hr, position, axis, down,
                                     velocity, self.sound_speed, table_s, table_p,
                                     block=p.block, far_field_distance=p.far_field_distance)
@@ -1029,21 +1065,15 @@ class NoiseModel:
                      if p.observers.count else np.zeros(0))
         return [(s, c, _Presampled(fn, theta_table, theta_obs)) for s, c, fn in terms]
 
-    def _compiled_inputs(self, source: SourceState, table_s, axis, down, parallel=True):
-        """(CompiledInputs, propagation table) of a step: the propagation table
-        (:meth:`_propagation_table`, ``parallel`` as there), the term table (kept while both
-        tables are) and the geometry scalars, checked to cover the grid."""
+    def _compiled_inputs(self, source: SourceState, table_s, axis, down, tables):
+        """(CompiledInputs, propagation table) of a step: the propagation and term tables
+        ``tables`` (:meth:`_propagation_table`, :meth:`_term_table`) and the geometry scalars,
+        checked to cover the grid."""
         p = self.params
-        table_p = self._propagation_table(source, parallel)
-        term = self._term_cache
-        if term is None or term[0] is not table_s or term[1] is not table_p:
-            r_far = float(np.float32(p.far_field_distance))  # as compiled_inputs
-            term = (table_s, table_p, term_table(self._table_cache[0], p.receiver_height,
-                                                 table_s, table_p, r_far))
-            self._term_cache = term
+        table_p, term = tables[0](), tables[1]()
         fused = compiled_inputs(p.receiver_height, source.position, axis, down, source.velocity,
                                 self.sound_speed, table_s, table_p,
-                                far_field_distance=p.far_field_distance, term=term[2])
+                                far_field_distance=p.far_field_distance, term=term)
         # the receiver lines lie inside the grid's rectangle
         check_compiled_coverage(fused, *self._grid_bounds)
         return fused, table_p
@@ -1132,26 +1162,28 @@ class NoiseModel:
 
     # Concurrency.  With adaptive receiver sampling the kernel's part of a step runs on two
     # more threads while this one goes on with the observers, the co-simulation with the
-    # flight and engine steps and the next step's source table and observer levels: the
-    # step's tables (_compiled_inputs: the propagation and term tables, numpy's matrix product
-    # and the compiled ground effect, which release the GIL) on a table thread, submitted as
-    # soon as the step's source table exists, and its calls (_adaptive_job:
-    # compiled.adaptive_step, compiled without the GIL) on the kernel thread, which first
-    # waits for the step's tables.  The tables of step n + 1 are built while the calls of step
-    # n run (measured on the take-off's climb at 50 m: the kernel thread spent 5.8 of its
-    # 10.4 busy seconds on the tables).  Each thread takes its steps in order.  Up to
-    # KERNEL_QUEUE steps' calls are queued, in order: a step joins the older ones before it
-    # touches an accumulator, and the completion test, result(), finish(), wait(), pickling
-    # and the public grid properties join them all first (a joined step's tables are built).
-    # While the last queued step may still run, this thread only records the new step in the
-    # schedules (a new index of their running sums; the job took its own index when its step
-    # was recorded) and may create a new phase's accumulators.  The table thread alone reads
-    # and writes the tables' caches until the steps are joined; the calls read and write only
-    # the grid and line accumulators, the accumulators of phases already begun and the
-    # schedules' receiver state, which nothing else touches in between, so results are those
-    # of running them in place, to the bit.  One parallel region at a time: the kernel's calls
-    # are the only one; the table thread's ground effect and this thread's (the observers', a
-    # few points: compiled.GROUND_PARALLEL_POINTS) run serially on their threads.
+    # flight and engine steps and the next step's source table and observer levels.  Which
+    # tables a step needs is decided here, in step order (_propagation_table, _term_table: a
+    # table is kept or a new one is built); a new table is built on the table thread
+    # (_build: numpy's matrix product and the compiled ground effect, which release the GIL),
+    # and the step's calls (_adaptive_job: the compiled inputs and compiled.adaptive_step,
+    # compiled without the GIL) run on the kernel thread, which first waits for the step's
+    # tables.  So the tables of step n + 1 are built while the calls of step n run (measured
+    # on the take-off's climb at 50 m: the kernel thread spent 5.8 of its 10.4 busy seconds
+    # on the tables), and a step that keeps its tables (the level segment) hands the table
+    # thread nothing.  Each thread takes its work in order.  Up to KERNEL_QUEUE steps' calls
+    # are queued, in order: a step joins the older ones before it touches an accumulator, and
+    # the completion test, result(), finish(), wait(), pickling and the public grid
+    # properties join them all first (a joined step's tables are built).  While the last
+    # queued step may still run, this thread only records the new step in the schedules (a
+    # new index of their running sums; the job took its own index when its step was
+    # recorded) and may create a new phase's accumulators.  A table, once built, is only
+    # read; the calls read and write only the grid and line accumulators, the accumulators of
+    # phases already begun and the schedules' receiver state, which nothing else touches in
+    # between, so results are those of running them in place, to the bit.  One parallel
+    # region at a time: the kernel's calls are the only one; the table thread's ground effect
+    # and this thread's (the observers', a few points: compiled.GROUND_PARALLEL_POINTS) run
+    # serially on their threads.
 
     def _submit(self, job, step_index: int) -> None:
         from concurrent.futures import ThreadPoolExecutor
@@ -1344,7 +1376,7 @@ class NoiseModel:
             return
         self.wait()   # the grid's accumulators and the step's propagation table are read below
         if table_p is None:
-            table_p = self._table_cache[2]   # the one the step used (_propagation_table)
+            table_p = self._table_cache[2]()   # the one the step used (_propagation_table)
         p = self.params
         window_db = np.max(np.array([w[1] for w in window]), axis=0)
         bound = footprint_completion.tail_bound(
