@@ -377,6 +377,37 @@ def test_the_steps_queued_after_a_failed_kernel_step_are_not_accumulated():
     assert np.all(np.isnan(r["LA_step_max"][-2:])) and np.all(np.isfinite(r["LA_step_max"][:-2]))
 
 
+def test_tables_built_on_the_table_thread_equal_the_tables_built_in_place():
+    """The kernel's new tables are built on a table thread while the previous step's sweep
+    runs (NoiseModel, "Concurrency"): the take-off's first 100 s (ground roll, climb, re-trim,
+    level segment) replayed with every table built in place on the calling thread instead
+    gives every result array equal to the bit.  Reference: the in-place build; tolerance:
+    none."""
+    from enoise.noise import model as noise_model
+
+    grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 400.0, height=1.2)
+    built = {"thread": 0, "in place": 0}
+    results = {}
+    build = noise_model.NoiseModel._build
+    for where in ("thread", "in place"):
+        def counted(self, fn, *args, where=where, **kwargs):
+            built[where] += 1
+            if where == "thread":
+                return build(self, fn, *args, **kwargs)
+            return noise_model._Built(value=fn(*args, **kwargs))
+        noise_model.NoiseModel._build = counted
+        try:
+            results[where] = replay(NoiseParameters(grid=grid), every=2, t_end=100.0).result()
+        finally:
+            noise_model.NoiseModel._build = build
+    assert built["thread"] == built["in place"] > 100   # the climb builds new tables
+    a, b = results["thread"], results["in place"]
+    assert a.keys() == b.keys()
+    for key in a:
+        if isinstance(a[key], np.ndarray):
+            np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
 def _nearest_receiver_distance(params, x, y, h):
     """Independent of the model: distance [m] from (x, y, h) to the grid's rectangle at the
     receiver height and to the observers."""
