@@ -692,6 +692,96 @@ def _ground_effect_serial(k_sub, beta_sub, root_k, r1, r2, cos_incidence,
                              half_relative_slice_width, phase_average, out)
 
 
+@njit(cache=True, nogil=True, fastmath=False)
+def table_source_levels(rx, ry, receiver_height, source, inlet_axis, down_axis, velocity,
+                        sound_speed, far_field_distance, power, theta0, dtheta, term_source,
+                        term_node, alpha, a_weight, ground, k_sub, beta_sub, root_k,
+                        half_relative_slice_width, phase_average, r_min, floor, p_ref, band_p2,
+                        energy, LA, r_out, doppler, near):
+    """The exact model of :func:`enoise.noise.kernel.exact_source_levels` at a few receivers
+    (the observers), its spectra taken from a source table (linear in mean-square pressure
+    between the table's angle nodes, as the noise model's table spectra), in one pass: the
+    emission angle, azimuth cosine and Doppler factor of enoise.noise.geometry, the
+    near-field clamp (kernel.far_field_horizontal_distance), spherical spreading, ISO 9613-1
+    absorption 10^(-alpha r1 / 10), the band-averaged ground effect
+    (:func:`_ground_effect_point`), the azimuth weights (kernel.azimuth_weights) and the
+    A-weighted energies (``a_weight`` = 10^(W_b / 10)); ``r_min``, ``floor`` (the energy of the
+    level floor) and ``p_ref`` as kernel.R_MIN, LEVEL_FLOOR_DB and P_REF.  Fills band_p2 (n_sources, n, n_bands) [Pa^2], energy
+    (n_sources, n) [-, / p_ref^2], LA (n) [dB], r_out (n, direct distance >= r_min) [m],
+    doppler (n) [-], near (n); returns 0, or 1 for a Doppler factor <= 0 (supersonic
+    approach), 2 for a non-finite or negative spectrum."""
+    n, n_bands = rx.shape[0], alpha.shape[0]
+    n_theta = power.shape[1]
+    sx, sy, hs = source[0], source[1], source[2]
+    hr = receiver_height
+    dh2 = (hs - hr) * (hs - hr)
+    r1 = np.empty(n)
+    r2 = np.empty(n)
+    cos_incidence = np.empty(n)
+    theta = np.empty(n)
+    cos_phi = np.empty(n)
+    for k in range(n):
+        dx, dy, dh = rx[k] - sx, ry[k] - sy, hr - hs
+        r_direct = math.sqrt(dx * dx + dy * dy + dh * dh)
+        safe = r_direct if r_direct > 0.0 else 1.0
+        along = (inlet_axis[0] * dx + inlet_axis[1] * dy + inlet_axis[2] * dh) / safe
+        theta[k] = math.acos(min(max(along, -1.0), 1.0))
+        down = (down_axis[0] * dx + down_axis[1] * dy + down_axis[2] * dh) / safe
+        sin_theta = math.sqrt(max(1.0 - along * along, 0.0))
+        cos_phi[k] = (min(max(down / max(sin_theta, 1e-9), -1.0), 1.0) if sin_theta > 1e-9
+                      else 1.0)
+        factor = 1.0 - (velocity[0] * dx + velocity[1] * dy + velocity[2] * dh) / (
+            safe * sound_speed)
+        if factor <= 0.0:
+            return 1
+        doppler[k] = factor
+        d = math.hypot(dx, dy)
+        near[k] = math.hypot(d, hs - hr) < far_field_distance
+        if d * d + dh2 < far_field_distance * far_field_distance:
+            d = math.sqrt(max(far_field_distance * far_field_distance - dh2, 0.0))
+        r1[k] = max(math.sqrt(d * d + dh2), r_min)
+        r2[k] = math.sqrt(d * d + (hs + hr) * (hs + hr))
+        cos_incidence[k] = (hs + hr) / r2[k] if r2[k] > 0.0 else 1.0
+        r_out[k] = max(r_direct, r_min)
+    gain = np.ones((n, n_bands))
+    if ground:
+        for k in range(n):
+            _ground_effect_point(k, k_sub, beta_sub, root_k, r1, r2, cos_incidence,
+                                 half_relative_slice_width, phase_average, gain)
+    band_p2[:] = 0.0
+    for k in range(n):
+        x = min(max((theta[k] - theta0) / dtheta, 0.0), n_theta - 1.0)
+        i = min(int(x), n_theta - 2)
+        w = x - i
+        c = cos_phi[k]
+        for j in range(power.shape[0]):
+            node = term_node[j]
+            weight = 1.0
+            if node == 0.0:
+                weight = 1.0 - c * c
+            elif node != NO_AZIMUTH:
+                weight = 0.5 * c * (c + node)
+            for b in range(n_bands):
+                p2 = power[j, i, b] * (1.0 - w) + power[j, i + 1, b] * w
+                if not (p2 >= 0.0 and p2 < math.inf):
+                    return 2
+                band_p2[term_source[j], k, b] += p2 * weight
+    for k in range(n):
+        for b in range(n_bands):   # the propagation factor, in kernel.exact_paths' order
+            gain[k, b] = 10.0 ** (-alpha[b] * r1[k] / 10.0) / (r1[k] * r1[k]) * gain[k, b]
+        total = 0.0
+        for s in range(band_p2.shape[0]):
+            e = 0.0
+            for b in range(n_bands):
+                v = max(band_p2[s, k, b], 0.0) * gain[k, b]
+                band_p2[s, k, b] = v
+                e += v * a_weight[b]
+            energy[s, k] = e / (p_ref * p_ref)
+            total += energy[s, k]
+        LA[k] = 10.0 * math.log10(max(total, floor))
+    return 0
+
+
 def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_slice_width,
                          phase_average, parallel=True):
     """Ground-effect factor G [-] of points x bands, the sub-frequencies summed in order

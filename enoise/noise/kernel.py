@@ -1020,3 +1020,53 @@ def exact_source_levels(receiver_x, receiver_y, receiver_height: float, source_p
     LA = _level_db(energy.sum(axis=0))
     return SourceLevels(LA=LA, energy=energy, r1=paths.r1, doppler=paths.doppler,
                         near_field=paths.near_field, band_p2=band_p2)
+
+
+def table_source_levels(receiver_x, receiver_y, receiver_height: float, source_position,
+                        inlet_axis, down_axis, velocity, terms: SourceTerms, prop: Propagation,
+                        far_field_distance: float = R_MIN) -> SourceLevels:
+    """:func:`exact_source_levels` with each term's spectrum taken from the source table
+    ``terms`` (:func:`tabulate_source_terms`: mean-square pressure linear in emission angle
+    between its nodes), compiled (:func:`enoise.noise.compiled.table_source_levels`) for a few
+    receivers, e.g. the observers of adaptive receiver sampling.  Arguments and result as
+    :func:`exact_source_levels`; raises ModelRangeError for a source approaching a receiver at
+    or above the speed of sound or a non-finite or negative spectrum."""
+    from .compiled import NO_AZIMUTH
+    from .compiled import table_source_levels as compiled_levels
+
+    rx = np.ascontiguousarray(receiver_x, dtype=float)
+    ry = np.ascontiguousarray(receiver_y, dtype=float)
+    n, n_bands, n_sources = rx.shape[0], np.shape(prop.f)[0], int(terms.n_sources)
+    if terms.power.shape[2] != n_bands:
+        raise ModelRangeError("source terms and propagation have different band counts")
+    if prop.ground:
+        ground = prop.ground_effect()
+        k_sub, beta_sub = ground.k_sub, ground.beta_sub
+        half_width, phase_average = ground.half_relative_slice_width, ground.phase_average
+    else:
+        k_sub, beta_sub = np.ones((1, n_bands)), np.zeros((1, n_bands), dtype=complex)
+        half_width, phase_average = 0.0, False
+    band_p2 = np.zeros((n_sources, n, n_bands))
+    energy = np.zeros((n_sources, n))
+    LA, r1, doppler = np.empty(n), np.empty(n), np.empty(n)
+    near = np.zeros(n, dtype=bool)
+    status = compiled_levels(
+        rx, ry, float(receiver_height), np.asarray(source_position, dtype=float),
+        np.asarray(inlet_axis, dtype=float), np.asarray(down_axis, dtype=float),
+        np.asarray(velocity, dtype=float), float(prop.sound_speed),
+        check_far_field_distance(far_field_distance), np.ascontiguousarray(terms.power, dtype=float),
+        float(terms.theta0), float(terms.dtheta), np.asarray(terms.source, dtype=np.int64),
+        np.array([NO_AZIMUTH if c is None else float(c) for c in terms.azimuth]),
+        np.asarray(prop.alpha, dtype=float), 10.0 ** (np.asarray(prop.weighting, dtype=float) / 10.0),
+        bool(prop.ground), k_sub, beta_sub, (0.5 + 0.5j) * np.sqrt(k_sub), float(half_width),
+        bool(phase_average), R_MIN, 10.0 ** (LEVEL_FLOOR_DB / 10.0), P_REF, band_p2, energy, LA,
+        r1, doppler, near)
+    if status == 1:
+        raise ModelRangeError("source approaches a receiver at or above the speed of sound; "
+                              "supersonic fly-over not modelled")
+    if status == 2:
+        raise ModelRangeError("source spectrum is non-finite or negative")
+    return SourceLevels(LA=LA, energy=energy, r1=r1, doppler=doppler, near_field=near,
+                        band_p2=band_p2)
+
+

@@ -80,8 +80,8 @@ from .geometry import (body_x_axis, body_z_axis, check_source_state, emission_an
 from .kernel import (KERNELS, LEVEL_FLOOR_DB, P_REF, R_MIN, Propagation, SourceTerms,
                      SpectrumFunction,
                      check_compiled_coverage, compiled_inputs, exact_source_levels,
-                     grid_source_levels, stack_source_terms, tabulate_propagation,
-                     tabulate_source_terms, term_table)
+                     grid_source_levels, stack_source_terms, table_source_levels,
+                     tabulate_propagation, tabulate_source_terms, term_table)
 from .receivers import Observers, ReceiverGrid
 from .sources import (SOURCE_NAMES, AirframeState, EngineNoiseState, FanGeometry, method_inputs,
                       parse_sources, source_terms)
@@ -493,31 +493,6 @@ class _Presampled:
         return self.fn(theta)
 
 
-class _TableSpectrum:
-    """Spectrum function of term ``k`` of a source table: mean-square pressure linear in
-    emission angle between the table's nodes (adaptive sampling's observer spectra)."""
-
-    def __init__(self, table, k: int, nodes: dict | None = None):
-        self.power = table.power[k]
-        self.theta0, self.dtheta = table.theta0, table.dtheta
-        # the node index and weight of the last angles, shared by the terms of one table
-        # (they are called with the same angles)
-        self._nodes = {} if nodes is None else nodes
-
-    def __call__(self, theta):
-        known = self._nodes.get("theta")
-        if known is not None and known[0] is theta:
-            i, w = known[1], known[2]
-        else:
-            x = (np.asarray(theta, dtype=float) - self.theta0) / self.dtheta
-            n = self.power.shape[0]
-            x = np.clip(x, 0.0, n - 1.0)
-            i = np.minimum(x.astype(int), n - 2)
-            w = (x - i)[:, None]
-            self._nodes["theta"] = (theta, i, w)
-        return self.power[i] * (1.0 - w) + self.power[i + 1] * w
-
-
 class _Built:
     """A table built on the noise model's table thread (``future``) or already (``value``):
     calling it returns the table, waiting for the thread if need be."""
@@ -927,7 +902,7 @@ class NoiseModel:
         SOURCE_REUSE_RTOL of the values they were computed with (``inputs``: per source, from
         :func:`enoise.noise.sources.method_inputs`; None: never kept), and the observers take
         their spectra from the table, linear in mean-square pressure between its angle nodes
-        (:class:`_TableSpectrum`)."""
+        (:func:`enoise.noise.kernel.table_source_levels`; observer terms None)."""
         p = self.params
         if not self._adaptive:
             terms = self._presample(terms, position, axis)
@@ -952,10 +927,7 @@ class NoiseModel:
         else:
             table_s = self._source_table_kept
             self.source_reuses += 1
-        nodes: dict = {}
-        obs_terms = [(s_i, c, _TableSpectrum(table_s, k, nodes))
-                     for k, (s_i, c) in enumerate(zip(table_s.source, table_s.azimuth))]
-        return table_s, obs_terms
+        return table_s, None
 
     def _step_terms(self, t: float, dt: float, source: SourceState, names, terms, phase: int,
                     final_segment: bool, inputs) -> None:
@@ -999,10 +971,15 @@ class NoiseModel:
                                      axis, down, velocity, self.sound_speed, table_s, table_p,
                                      block=p.block, far_field_distance=p.far_field_distance)
                   if p.receiver_lines else None)
-        ob = (exact_source_levels(self._obs_x, self._obs_y, hr, position, axis, down, velocity,
-                                  terms, n_s, self.propagation,
-                                  far_field_distance=p.far_field_distance)
-              if p.observers.count else None)
+        ob = None
+        if p.observers.count and self._adaptive:
+            ob = table_source_levels(self._obs_x, self._obs_y, hr, position, axis, down,
+                                     velocity, table_s, self.propagation,
+                                     far_field_distance=p.far_field_distance)
+        elif p.observers.count:
+            ob = exact_source_levels(self._obs_x, self._obs_y, hr, position, axis, down,
+                                     velocity, terms, n_s, self.propagation,
+                                     far_field_distance=p.far_field_distance)
         # the kernel calls of the steps before (Concurrency, below) ran beside the source table
         # and the observers; everything evaluated without error: now update the accumulators
         self._join(KERNEL_QUEUE - 1)

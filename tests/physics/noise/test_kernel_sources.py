@@ -190,3 +190,56 @@ def test_bad_terms_are_refused():
         kernel.tabulate_source_terms([(0, 1.0, isotropic)], 1, F.size)
     with pytest.raises(ModelRangeError, match="negative"):
         kernel.tabulate_source_terms([(0, None, lambda th: -isotropic(th))], 1, F.size)
+
+
+def _table_interpolated(table, k):
+    """Term k of a source table as a spectrum function: mean-square pressure linear in
+    emission angle between the table's nodes (written out here, independent of the kernel)."""
+    def spectrum(theta):
+        x = np.clip((np.asarray(theta, dtype=float) - table.theta0) / table.dtheta, 0.0,
+                    table.power.shape[1] - 1.0)
+        i = np.minimum(x.astype(int), table.power.shape[1] - 2)
+        w = (x - i)[:, None]
+        return table.power[k, i] * (1.0 - w) + table.power[k, i + 1] * w
+    return spectrum
+
+
+@pytest.mark.parametrize("hs, ground", [(0.0, True), (30.0, True), (300.0, True),
+                                        (1500.0, True), (300.0, False)])
+def test_table_source_levels_equal_the_exact_model_with_the_tables_spectra(hs, ground):
+    """The compiled observer evaluation (kernel.table_source_levels) against the numpy exact
+    model (exact_source_levels) given the same table spectra, for every receiver of the test
+    grid (near the source, overhead, far), three sources (one azimuth-dependent), grass or no
+    ground, a banked aircraft: band mean-square pressures within 1e-12 relative (the same
+    formulas, summed in another order), LA within 1e-9 dB, r1, Doppler factor and near-field
+    flags equal."""
+    prop = grass() if ground else kernel.Propagation(
+        f=F, alpha=absorption_coefficient(F, 288.15, 101325.0, 70.0), impedance=None,
+        sound_speed=C, weighting=a_weighting(F))
+    rx, ry, pos, ax, az, vel = _setup(hs)
+    terms = [(0, None, directive), (1, None, forward)] + airframe_terms(2)
+    table = kernel.tabulate_source_terms(terms, 3, F.size)
+    table_terms = [(s, c, _table_interpolated(table, k))
+                   for k, (s, c) in enumerate(zip(table.source, table.azimuth))]
+    ex = kernel.exact_source_levels(rx, ry, 1.2, pos, ax, az, vel, table_terms, 3, prop,
+                                    far_field_distance=100.0)
+    fast = kernel.table_source_levels(rx, ry, 1.2, pos, ax, az, vel, table, prop,
+                                      far_field_distance=100.0)
+    scale = ex.band_p2.max(axis=2, keepdims=True)
+    assert np.max(np.abs(fast.band_p2 - ex.band_p2) / np.where(scale > 0, scale, 1.0)) < 1e-12
+    assert np.max(np.abs(fast.LA - ex.LA)) < 1e-9
+    np.testing.assert_allclose(fast.energy, ex.energy, rtol=1e-12, atol=0.0)
+    np.testing.assert_allclose(fast.r1, ex.r1, rtol=1e-15)
+    np.testing.assert_allclose(fast.doppler, ex.doppler, rtol=1e-14)
+    np.testing.assert_array_equal(fast.near_field, ex.near_field)
+    assert ex.near_field.any() or hs > 100.0   # the near-field clamp is exercised
+
+
+def test_table_source_levels_refuse_a_supersonic_approach():
+    """A source approaching a receiver at the speed of sound (Doppler factor <= 0) is refused,
+    as by the exact model."""
+    prop = grass()
+    rx, ry, pos, ax, az, _ = _setup(300.0)
+    table = kernel.tabulate_source_terms([(0, None, directive)], 1, F.size)
+    with pytest.raises(ModelRangeError, match="speed of sound"):
+        kernel.table_source_levels(rx, ry, 1.2, pos, ax, az, (2.0 * C, 0.0, 0.0), table, prop)
