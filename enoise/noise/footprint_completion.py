@@ -90,9 +90,15 @@ class TailBound:
         it = np.clip(it, 0, self.source.shape[0] - 1).astype(np.intp)
         iu = np.floor(np.arcsinh(np.asarray(d, dtype=float) / self.scale) / self.du)
         iu = np.clip(iu, 0, self.propagation.shape[0] - 1).astype(np.intp)
-        s = self.source[it]
-        p2 = np.einsum("kb,kb->k", s, self.propagation[iu])
-        tail = np.einsum("kb,kb->k", s, self.time[iu])
+        if it.size * 16 > self.source.shape[0] * self.propagation.shape[0]:
+            # many receivers (a whole grid): the sums over bands of every (angle node,
+            # distance node) pair once, then looked up (the same sums)
+            p2 = (self.source @ self.propagation.T)[it, iu]
+            tail = (self.source @ self.time.T)[it, iu]
+        else:
+            s = self.source[it]
+            p2 = np.einsum("kb,kb->k", s, self.propagation[iu])
+            tail = np.einsum("kb,kb->k", s, self.time[iu])
         return 10.0 * np.log10(np.maximum(p2, 1e-30)), tail
 
 

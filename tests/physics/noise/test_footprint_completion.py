@@ -182,3 +182,22 @@ def test_bad_segment_parameters_are_refused(bad, match):
 
     with pytest.raises(ModelRangeError, match=match):
         NoiseParameters(grid=GRID, **bad)
+
+
+def test_bounds_of_a_whole_grid_equal_those_of_a_few_receivers():
+    """TailBound.at sums the bands per receiver for a few receivers and looks the sums up on
+    the (angle node, distance node) pairs for many (a whole grid): the same bounds, within
+    1e-12 relative, for receivers evaluated both ways (reference: the per-receiver sum)."""
+    prop = free_field()
+    table = tabulate_propagation(300.0, 1.2, 40000.0, prop, 256)
+    spec = tabulate_spectrum(lambda th: (1.0 + np.cos(th) ** 2)[:, None] * np.ones((1, 1)), 1,
+                             361)
+    bound = fc.tail_bound(spec.level, spec, table, 140.0, C, prop.alpha, prop.weighting,
+                          (300.0, 1.2))
+    rng = np.random.default_rng(3)
+    theta = rng.uniform(0.0, np.pi, 50000)
+    d = rng.uniform(0.0, 35000.0, 50000)
+    la_grid, tail_grid = bound.at(theta, d)            # many: node-pair look-up
+    la_few, tail_few = bound.at(theta[:100], d[:100])  # few: per-receiver sums
+    np.testing.assert_allclose(la_grid[:100], la_few, rtol=0.0, atol=1e-10)
+    np.testing.assert_allclose(tail_grid[:100], tail_few, rtol=1e-12)
