@@ -66,6 +66,17 @@ def cache_dir() -> str:
 register_module(__file__)
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _azimuth_weight(cos_phi, node):
+    """Quadratic Lagrange weight of the azimuth node ``node`` (cos phi = -1, 0 or 1;
+    NO_AZIMUTH: 1) at ``cos_phi`` (enoise.noise.kernel.azimuth_weights)."""
+    if node == 0.0:
+        return 1.0 - cos_phi * cos_phi
+    if node != NO_AZIMUTH:
+        return 0.5 * cos_phi * (cos_phi + node)
+    return 1.0
+
+
 @njit(cache=True, fastmath=False)
 def _receiver(k, rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent, es):
     """Energies at receiver k: fills es[0..n_s-1] (per source, >= 0) and returns
@@ -109,12 +120,7 @@ def _receiver(k, rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, s
         for j in range(table.shape[1]):
             v = ((table[i00, j] * w0 + table[i00 + n_theta, j] * wu) * a0
                  + (table[i10, j] * w0 + table[i10 + n_theta, j] * wu) * wt)
-            e = math.exp(v) * spread
-            node = term_node[j]
-            if node == 0.0:
-                e *= 1.0 - cos_phi * cos_phi
-            elif node != NO_AZIMUTH:
-                e *= 0.5 * cos_phi * (cos_phi + node)
+            e = math.exp(v) * spread * _azimuth_weight(cos_phi, term_node[j])
             es[term_source[j]] += e
             total += e
     for s in range(es.shape[0]):
@@ -692,6 +698,11 @@ def _ground_effect_serial(k_sub, beta_sub, root_k, r1, r2, cos_incidence,
                              half_relative_slice_width, phase_average, out)
 
 
+#: Status of :func:`table_source_levels`: evaluated, a source approaching a receiver at or
+#: above the speed of sound (Doppler factor <= 0), a non-finite or negative table spectrum.
+LEVELS_OK, LEVELS_SUPERSONIC, LEVELS_BAD_SPECTRUM = 0, 1, 2
+
+
 @njit(cache=True, nogil=True, fastmath=False)
 def table_source_levels(rx, ry, receiver_height, source, inlet_axis, down_axis, velocity,
                         sound_speed, far_field_distance, power, theta0, dtheta, term_source,
@@ -705,11 +716,11 @@ def table_source_levels(rx, ry, receiver_height, source, inlet_axis, down_axis, 
     near-field clamp (kernel.far_field_horizontal_distance), spherical spreading, ISO 9613-1
     absorption 10^(-alpha r1 / 10), the band-averaged ground effect
     (:func:`_ground_effect_point`), the azimuth weights (kernel.azimuth_weights) and the
-    A-weighted energies (``a_weight`` = 10^(W_b / 10)); ``r_min``, ``floor`` (the energy of the
-    level floor) and ``p_ref`` as kernel.R_MIN, LEVEL_FLOOR_DB and P_REF.  Fills band_p2 (n_sources, n, n_bands) [Pa^2], energy
-    (n_sources, n) [-, / p_ref^2], LA (n) [dB], r_out (n, direct distance >= r_min) [m],
-    doppler (n) [-], near (n); returns 0, or 1 for a Doppler factor <= 0 (supersonic
-    approach), 2 for a non-finite or negative spectrum."""
+    A-weighted energies (``a_weight`` = 10^(W_b / 10)); ``r_min``, ``floor`` (the energy of
+    the level floor) and ``p_ref`` as kernel.R_MIN, LEVEL_FLOOR_DB and P_REF.  Fills band_p2
+    (n_sources, n, n_bands) [Pa^2], energy (n_sources, n) [-, / p_ref^2], LA (n) [dB], r_out
+    (n, direct distance >= r_min) [m], doppler (n) [-], near (n); returns LEVELS_OK,
+    LEVELS_SUPERSONIC or LEVELS_BAD_SPECTRUM."""
     n, n_bands = rx.shape[0], alpha.shape[0]
     n_theta = power.shape[1]
     sx, sy, hs = source[0], source[1], source[2]
@@ -733,7 +744,7 @@ def table_source_levels(rx, ry, receiver_height, source, inlet_axis, down_axis, 
         factor = 1.0 - (velocity[0] * dx + velocity[1] * dy + velocity[2] * dh) / (
             safe * sound_speed)
         if factor <= 0.0:
-            return 1
+            return LEVELS_SUPERSONIC
         doppler[k] = factor
         d = math.hypot(dx, dy)
         near[k] = math.hypot(d, hs - hr) < far_field_distance
@@ -753,18 +764,12 @@ def table_source_levels(rx, ry, receiver_height, source, inlet_axis, down_axis, 
         x = min(max((theta[k] - theta0) / dtheta, 0.0), n_theta - 1.0)
         i = min(int(x), n_theta - 2)
         w = x - i
-        c = cos_phi[k]
         for j in range(power.shape[0]):
-            node = term_node[j]
-            weight = 1.0
-            if node == 0.0:
-                weight = 1.0 - c * c
-            elif node != NO_AZIMUTH:
-                weight = 0.5 * c * (c + node)
+            weight = _azimuth_weight(cos_phi[k], term_node[j])
             for b in range(n_bands):
                 p2 = power[j, i, b] * (1.0 - w) + power[j, i + 1, b] * w
                 if not (p2 >= 0.0 and p2 < math.inf):
-                    return 2
+                    return LEVELS_BAD_SPECTRUM
                 band_p2[term_source[j], k, b] += p2 * weight
     for k in range(n):
         for b in range(n_bands):   # the propagation factor, in kernel.exact_paths' order
@@ -779,7 +784,13 @@ def table_source_levels(rx, ry, receiver_height, source, inlet_axis, down_axis, 
             energy[s, k] = e / (p_ref * p_ref)
             total += energy[s, k]
         LA[k] = 10.0 * math.log10(max(total, floor))
-    return 0
+    return LEVELS_OK
+
+
+def faddeeva_root_k(k_sub):
+    """(1 + i)/2 sqrt(k) of every sub-frequency: the Faddeeva argument of the ground effect is
+    w = root_k sqrt(r2) (cos theta + beta) (:func:`_ground_effect_point`)."""
+    return (0.5 + 0.5j) * np.sqrt(k_sub)
 
 
 def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_slice_width,
@@ -810,9 +821,8 @@ def ground_effect_points(k_sub, beta_sub, r1, r2, cos_incidence, half_relative_s
     float64 (n, n_bands)
     """
     out = np.empty((r1.shape[0], k_sub.shape[1]))
-    root_k = (0.5 + 0.5j) * np.sqrt(k_sub)   # (1 + i)/2 sqrt(k): w = root_k sqrt(r2) (cos + beta)
     driver = (_ground_effect_parallel if parallel and r1.shape[0] >= GROUND_PARALLEL_POINTS
               else _ground_effect_serial)
-    driver(k_sub, beta_sub, root_k, r1, r2, cos_incidence, float(half_relative_slice_width),
-           bool(phase_average), out)
+    driver(k_sub, beta_sub, faddeeva_root_k(k_sub), r1, r2, cos_incidence,
+           float(half_relative_slice_width), bool(phase_average), out)
     return out

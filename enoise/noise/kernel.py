@@ -1031,7 +1031,8 @@ def table_source_levels(receiver_x, receiver_y, receiver_height: float, source_p
     receivers, e.g. the observers of adaptive receiver sampling.  Arguments and result as
     :func:`exact_source_levels`; raises ModelRangeError for a source approaching a receiver at
     or above the speed of sound or a non-finite or negative spectrum."""
-    from .compiled import NO_AZIMUTH
+    from .compiled import (LEVELS_BAD_SPECTRUM, LEVELS_SUPERSONIC, NO_AZIMUTH,
+                           faddeeva_root_k)
     from .compiled import table_source_levels as compiled_levels
 
     rx = np.ascontiguousarray(receiver_x, dtype=float)
@@ -1054,17 +1055,19 @@ def table_source_levels(receiver_x, receiver_y, receiver_height: float, source_p
         rx, ry, float(receiver_height), np.asarray(source_position, dtype=float),
         np.asarray(inlet_axis, dtype=float), np.asarray(down_axis, dtype=float),
         np.asarray(velocity, dtype=float), float(prop.sound_speed),
-        check_far_field_distance(far_field_distance), np.ascontiguousarray(terms.power, dtype=float),
-        float(terms.theta0), float(terms.dtheta), np.asarray(terms.source, dtype=np.int64),
+        check_far_field_distance(far_field_distance),
+        np.ascontiguousarray(terms.power, dtype=float), float(terms.theta0),
+        float(terms.dtheta), np.asarray(terms.source, dtype=np.int64),
         np.array([NO_AZIMUTH if c is None else float(c) for c in terms.azimuth]),
-        np.asarray(prop.alpha, dtype=float), 10.0 ** (np.asarray(prop.weighting, dtype=float) / 10.0),
-        bool(prop.ground), k_sub, beta_sub, (0.5 + 0.5j) * np.sqrt(k_sub), float(half_width),
+        np.asarray(prop.alpha, dtype=float),
+        10.0 ** (np.asarray(prop.weighting, dtype=float) / 10.0),
+        bool(prop.ground), k_sub, beta_sub, faddeeva_root_k(k_sub), float(half_width),
         bool(phase_average), R_MIN, 10.0 ** (LEVEL_FLOOR_DB / 10.0), P_REF, band_p2, energy, LA,
         r1, doppler, near)
-    if status == 1:
+    if status == LEVELS_SUPERSONIC:
         raise ModelRangeError("source approaches a receiver at or above the speed of sound; "
                               "supersonic fly-over not modelled")
-    if status == 2:
+    if status == LEVELS_BAD_SPECTRUM:
         raise ModelRangeError("source spectrum is non-finite or negative")
     return SourceLevels(LA=LA, energy=energy, r1=r1, doppler=doppler, near_field=near,
                         band_p2=band_p2)
