@@ -74,8 +74,9 @@ def _write_png(fig, f) -> None:
 
     The figure is laid out and rendered once and the image cropped to its tight bounding box:
     the picture ``savefig(bbox_inches="tight")`` writes, which lays the whole figure out a
-    second time only to find that box.  Where the content reaches beyond the figure, savefig
-    itself writes it (it enlarges the canvas)."""
+    second time only to find that box.  Where the content reaches beyond the figure (a legend
+    beside the axes), savefig renders that box (it enlarges the canvas), given the box found
+    here rather than finding it again."""
     from PIL import Image
 
     fig.set_dpi(DPI)
@@ -90,7 +91,7 @@ def _write_png(fig, f) -> None:
         Image.fromarray(rgba[y0:y1, x0:x1]).save(f, format="png",
                                                   compress_level=PNG_COMPRESS_LEVEL)
     else:
-        fig.savefig(f, format="png", dpi=DPI, bbox_inches="tight", pad_inches=PAD_INCHES,
+        fig.savefig(f, format="png", dpi=DPI, bbox_inches=box,
                     pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
 
 
