@@ -69,11 +69,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+from numba.extending import register_jitable
 
 from ..atmosphere import A0, GAMMA, R_AIR, RHO0
+from ..compile_cache import register_module
 from ..errors import ModelRangeError
 from .bands import band_edges
 from .source_tables import check_spectrum_arguments, finite_number, read_table
+
+register_module(__file__)
 
 SOURCE = "Heidmann fan noise"
 P_REF = 20e-6
@@ -231,38 +236,98 @@ def combination_tone_db(mtr, f_emitted, bpf) -> np.ndarray:
     return 10.0 * np.log10(_combination_tone_power(mtr, f_emitted, bpf))
 
 
-def _combination_tone_power(mtr, f_emitted, bpf) -> np.ndarray:
-    """The sum of :func:`combination_tone_db` as a power ratio [-] (10^(x/10) as
-    exp(x ln(10)/10), several times faster than numpy's power over an array)."""
+def _combination_tone_terms(mtr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The combination tones k = 1..3 (Fig. 14, 15A) as (1/2^k (n_k,), 10^((F1_k(M_tr) + o)/10)
+    (n_k, 2), s/10 (n_k, 2)), column 0 for x = f_e/f_b <= 1/2^k (F3_k = s4 lg x + o4), column 1
+    above (s3 lg x + o3): tone k is 10^((F1_k + F3_k)/10) = 10^((F1_k + o)/10) x^(s/10)."""
     _, c = read_table("fan_noise", "heidmann_combination_tone_coefficients.csv")
-    x = np.asarray(f_emitted) / bpf
-    total = np.zeros_like(x)
     lm = math.log10(mtr)
-    lx = np.log10(x)
-    for k, m_break, s1, o1, s2, o2, s3, o3, s4, o4 in c:
-        f1 = s1 * lm + o1 if mtr < m_break else s2 * lm + o2
-        f3 = np.where(x <= 1.0 / 2.0**k, s4 * lx + o4, s3 * lx + o3)
-        total += np.exp((f1 + f3) * LN10_10)
+    rows = [(1.0 / 2.0**k, s1 * lm + o1 if mtr < m_break else s2 * lm + o2, (s4, o4), (s3, o3))
+            for k, m_break, s1, o1, s2, o2, s3, o3, s4, o4 in c]
+    breaks = np.array([r[0] for r in rows])
+    scale = np.array([[math.exp((f1 + o) * LN10_10) for _, o in r[2:]] for r in rows
+                      for f1 in (r[1],)]).reshape(-1, 2)
+    exponent = np.array([[slope / 10.0 for slope, _ in r[2:]] for r in rows]).reshape(-1, 2)
+    return breaks, scale, exponent
+
+
+@register_jitable
+def _powers(values, exponent):
+    """values^exponent [-] of positive values (n,) for every exponent (n_k, 2): (n_k, 2, n)."""
+    out = np.empty((exponent.shape[0], 2, values.size))
+    for k in range(exponent.shape[0]):
+        for b in range(2):
+            for i in range(values.size):
+                out[k, b, i] = values[i] ** exponent[k, b]
+    return out
+
+
+@register_jitable
+def _combination_tone_sum(x, breaks, scale, powers_a, a, powers_b, b):
+    """Sum over k of 10^((F1_k + F3_k(x))/10) [-] at x = f_e/f_b = x_a x_b, given the powers
+    x_a^(s/10) and x_b^(s/10) (:func:`_powers`, entries ``a`` and ``b``) of its two factors
+    (:func:`_combination_tone_terms`)."""
+    total = 0.0
+    for k in range(breaks.size):
+        c = 0 if x <= breaks[k] else 1
+        total += scale[k, c] * powers_a[k, c, a] * powers_b[k, c, b]
     return total
+
+
+def _combination_tone_power(mtr, f_emitted, bpf) -> np.ndarray:
+    """The sum of :func:`combination_tone_db` as a power ratio [-]."""
+    x = np.asarray(f_emitted, dtype=float) / bpf
+    breaks, scale, exponent = _combination_tone_terms(mtr)
+    return _combination_tone_array(x.ravel(), breaks, scale, exponent).reshape(x.shape)
+
+
+@njit(cache=True, nogil=True)
+def _combination_tone_array(x, breaks, scale, exponent):
+    powers, one = _powers(x, exponent), _powers(np.ones(1), exponent)
+    out = np.empty(x.size)
+    for i in range(x.size):
+        out[i] = _combination_tone_sum(x[i], breaks, scale, powers, i, one, 0)
+    return out
+
+
+@register_jitable
+def _tone_band(tone, lo, hi, ordered):
+    """Band index holding the tone frequency ``tone`` [Hz], -1 if none (edges ``lo``, ``hi``);
+    the lowest such band where two bands' edges overlap (by rounding).  With ``ordered``
+    bands only the last band starting at or below the tone and the one before it can hold
+    it (a band's edges span a factor 10^0.1, the centres at least about as much)."""
+    if not ordered:   # test every band
+        for j in range(lo.size):
+            if tone >= lo[j] and tone < hi[j]:
+                return j
+        return -1
+    k = np.searchsorted(lo, tone, side="right") - 1
+    if k >= 1 and tone >= lo[k - 1] and tone < hi[k - 1]:
+        return k - 1
+    if k >= 0 and tone < hi[k]:
+        return k
+    return -1
+
+
+@njit(cache=True, nogil=True)
+def _tone_band_array(tones, lo, hi, ordered):
+    out = np.empty(tones.size, dtype=np.int64)
+    for i in range(tones.size):
+        out[i] = _tone_band(tones[i], lo, hi, ordered)
+    return out
+
+
+def _ordered(f) -> bool:
+    return bool(f.size >= 2 and np.all(np.diff(f) > 0.0))
 
 
 def _tone_bands(f, tone_observed):
     """Band index (same shape as ``tone_observed``) holding each tone frequency, -1 if none
-    (edges f 10^(+-1/20)); the lowest such band where two bands' edges overlap (by rounding)."""
+    (edges f 10^(+-1/20); :func:`_tone_band`)."""
+    f = np.asarray(f, dtype=float)
     lo, hi = band_edges(f)
     tones = np.asarray(tone_observed, dtype=float)
-    if f.size < 2 or not np.all(np.diff(f) > 0.0):   # unordered bands: test every band
-        flat = tones.ravel()
-        inside = (flat[:, None] >= lo[None, :]) & (flat[:, None] < hi[None, :])
-        return np.where(inside.any(axis=1), inside.argmax(axis=1), -1).reshape(tones.shape)
-    # ordered bands: only the last band starting at or below the tone and the one before it
-    # can hold it (a band's edges span a factor 10^0.1, the centres at least about as much)
-    k = np.searchsorted(lo, tones, side="right") - 1
-    below = np.maximum(k - 1, 0)
-    at = np.maximum(k, 0)
-    in_below = (k >= 1) & (tones >= lo[below]) & (tones < hi[below])
-    in_at = (k >= 0) & (tones < hi[at])
-    return np.where(in_below, below, np.where(in_at, at, -1))
+    return _tone_band_array(tones.ravel(), lo, hi, _ordered(f)).reshape(tones.shape)
 
 
 def heidmann_fan_spectrum(f, theta, state: FanState, flight_mach, T_amb, p_amb, *,
@@ -319,7 +384,6 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
     igv = bool(state.inlet_guide_vanes)
     bpf = state.blade_passing_frequency
     doppler = 1.0 - m0 * np.cos(theta)
-    f_e = f[None, :] * doppler[:, None]
     base = temperature_flow_term(state, theta, m0, t0, p0)  # (n_theta,)
     f2_bb = 0.0 if broadband_revision == "geae" else -5.0 * math.log10(state.rotor_stator_spacing / 300.0)
     f2_bb_discharge = -5.0 * math.log10(state.rotor_stator_spacing / 300.0)
@@ -334,8 +398,6 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
         lvl = (base + discharge_broadband_f1(mtr, md, broadband_revision) + f2_bb_discharge
                + _directivity("heidmann_discharge_broadband_directivity.csv", theta) + (3.0 if igv else 0.0))
         broadband += np.exp(lvl * LN10_10)
-    out = (P_REF**2 * broadband)[:, None] * np.exp(broadband_spectrum_db(f_e, bpf) * LN10_10)
-    continuous = out.copy()
     tones = []   # P_ref^2 10^(L(theta)/10) of each tone kind
     if "inlet_tones" in components:
         tones.append(P_REF**2 * np.exp((base + inlet_tone_f1(mtr, md) + f2_tone
@@ -346,20 +408,55 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
                                         + _directivity("heidmann_discharge_tone_directivity.csv", theta)
                                         + (6.0 if igv else 0.0)) * LN10_10))
     cut = is_cut_off(state)
-    rows = np.arange(theta.size)
-    harmonics = np.arange(1, n_h + 1)
-    bands = _tone_bands(f, (harmonics * bpf)[:, None] / doppler[None, :])   # (n_h, n_theta)
-    for h, band in zip(harmonics, bands):
-        ok = band >= 0
-        fall_off = math.exp(-harmonic_fall_off(int(h), cut, igv) * LN10_10)
-        for power in tones:
-            np.add.at(out, (rows[ok], band[ok]), power[ok] * fall_off)
+    fall_off = np.array([math.exp(-harmonic_fall_off(h, cut, igv) * LN10_10)
+                         for h in range(1, n_h + 1)])
+    combination = np.zeros(0)   # P_ref^2 10^(L(theta)/10) of the combination tones, if any
     if "combination_tones" in components and mtr >= 1.0:
         lvl = (base + _directivity("heidmann_combination_tone_directivity.csv", theta)
                + (-5.0 if igv else 0.0))
-        combination = (P_REF**2 * np.exp(lvl * LN10_10))[:, None] * _combination_tone_power(mtr, f_e, bpf)
-        out += combination
-        continuous += combination
+        combination = P_REF**2 * np.exp(lvl * LN10_10)
+    lo, hi = band_edges(f)
+    return _spectra_compiled(f, doppler, P_REF**2 * broadband, bpf,
+                             np.array(tones).reshape(len(tones), theta.size), fall_off, lo, hi,
+                             _ordered(f), combination, *_combination_tone_terms(mtr))
+
+
+@njit(cache=True, nogil=True)
+def _spectra_compiled(f, doppler, broadband, bpf, tones, fall_off, lo, hi, ordered,
+                      combination, breaks, scale, exponent):
+    """(spectrum, continuous part) [Pa^2 at 1 m], each (n_theta, n_f), of the emission angles'
+    Doppler factors 1 - M_0 cos theta: the broadband spectrum shape (Fig. 5) of each (theta,
+    f) pair's emitted frequency f_e = f (1 - M_0 cos theta) times ``broadband`` (n_theta), the
+    rotor-stator tone harmonics (``tones`` (n_kinds, n_theta) times ``fall_off`` (n_h)) added
+    to the band holding each one's observed frequency h f_b / (1 - M_0 cos theta), and the
+    combination tones (``combination`` (n_theta), empty if none, times
+    :func:`_combination_tone_sum` of f_e / f_b = (f / f_b) (1 - M_0 cos theta)).  The
+    logarithm of f_e is the sum of those of its factors, so that the transcendental functions
+    are evaluated per band and per angle, one exp per (theta, f) pair."""
+    n_theta, n_f = doppler.size, f.size
+    out = np.empty((n_theta, n_f))
+    continuous = np.empty((n_theta, n_f))
+    ln_f = np.log(f / (2.5 * bpf))
+    ln_doppler = np.log(doppler)
+    width = BROADBAND_SPECTRUM_COEFFICIENT * LN10_10
+    if combination.size:
+        powers_f, powers_doppler = _powers(f / bpf, exponent), _powers(doppler, exponent)
+    for i in range(n_theta):
+        for j in range(n_f):
+            ln = ln_f[j] + ln_doppler[i]
+            out[i, j] = broadband[i] * math.exp(-width * ln * ln)
+            continuous[i, j] = out[i, j]
+        for h in range(fall_off.size):
+            band = _tone_band((h + 1) * bpf / doppler[i], lo, hi, ordered)
+            if band >= 0:
+                for kind in range(tones.shape[0]):
+                    out[i, band] += tones[kind, i] * fall_off[h]
+        if combination.size:
+            for j in range(n_f):
+                tone = combination[i] * _combination_tone_sum(
+                    f[j] * doppler[i] / bpf, breaks, scale, powers_f, j, powers_doppler, i)
+                out[i, j] += tone
+                continuous[i, j] += tone
     return out, continuous
 
 

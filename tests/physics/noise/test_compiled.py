@@ -139,7 +139,7 @@ _CHILD = textwrap.dedent("""
     import json, sys
     import numpy as np
     from enoise.flight import aero_hifi
-    from enoise.noise import compiled, fink_airframe, kernel, stone_jet_mixing
+    from enoise.noise import compiled, fink_airframe, heidmann_fan, kernel, stone_jet_mixing
     from tests_child_setup import run
     run(kernel)
     aero_hifi.coefficients(0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 100.0, 0.1)
@@ -148,11 +148,16 @@ _CHILD = textwrap.dedent("""
                                          101325.0, 0.3, 1.0)
     stone_jet_mixing.stone_mean_square_pressure(f, theta, 500.0, 700.0, 0.5, 0.3, 0.3, 288.15,
                                                 1.225, 340.3)
+    heidmann_fan.heidmann_fan_spectrum(f, theta, heidmann_fan.FanState(
+        mass_flow=100.0, temperature_rise=60.0, shaft_frequency=160.0, tip_relative_mach=1.2,
+        tip_tangential_mach=1.1, design_tip_relative_mach=1.3, blade_count=32, vane_count=60,
+        rotor_stator_spacing=100.0, inlet_guide_vanes=False), 0.3, 288.15, 101325.0)
     stats = {name: [len(f.stats.cache_hits), len(f.stats.cache_misses)]
              for name, f in (("source_levels", compiled.source_levels),
                              ("aero", aero_hifi._scalar_compiled),
                              ("airframe", fink_airframe._spectra_compiled),
-                             ("jet", stone_jet_mixing._band_mean_square))}
+                             ("jet", stone_jet_mixing._band_mean_square),
+                             ("fan", heidmann_fan._spectra_compiled))}
     print(json.dumps({"file": compiled.__file__, "cache": compiled.cache_dir(), "stats": stats}))
 """)
 
@@ -179,7 +184,8 @@ def _files(root: Path) -> set:
 
 def test_compile_cache_outside_a_read_only_package(tmp_path):
     """The package copied to two fresh folders, made read-only (as an extracted FMU without
-    write access); the noise kernel, the compiled airframe and jet-mixing spectra and the flight model's compiled aerodynamics: the first process compiles and writes its cache only into the cache folder
+    write access); the noise kernel, the compiled airframe, jet-mixing and fan spectra and the flight model's
+    compiled aerodynamics: the first process compiles and writes its cache only into the cache folder
     ($ENOISE_NUMBA_CACHE_DIR/...), nothing into the package; the second, from the other
     folder, loads from that cache (cache hits, no compilation)."""
     repo = Path(__file__).resolve().parents[3]
@@ -210,6 +216,6 @@ def test_compile_cache_outside_a_read_only_package(tmp_path):
     first, second = outs
     assert first["cache"] == second["cache"] and first["cache"].startswith(str(cache))
     assert any(p.suffix == ".nbi" for p in Path(first["cache"]).iterdir())
-    for name in ("source_levels", "aero", "airframe", "jet"):
+    for name in ("source_levels", "aero", "airframe", "jet", "fan"):
         hits, misses = second["stats"][name]
         assert hits >= 1 and misses == 0, second["stats"]
