@@ -236,7 +236,22 @@ class StoneState:
     effective_velocity_ratio: float  # Ve / c_a
     omega: float
     theta_eff_deg: np.ndarray  # (n_theta,)
-    log_s: np.ndarray  # (n_theta, n_f)
+    log_s_band: np.ndarray  # (n_f,) log10 f
+    log_s_angle: np.ndarray  # (n_theta,) log10 of the rest of S: (1 - M_a cos theta) D/Ve T-factor
+
+    @property
+    def log_s(self) -> np.ndarray:
+        """log10 S of each (theta, f) pair, (n_theta, n_f): the sum of its two parts."""
+        return self.log_s_angle[:, None] + self.log_s_band[None, :]
+
+    @property
+    def log_s_range(self) -> tuple[float, float]:
+        """Smallest and largest log10 S of the pairs (the sums of the parts' extremes: a
+        rounded sum is monotonic in each term)."""
+        if not (self.log_s_band.size and self.log_s_angle.size):
+            return (math.inf, -math.inf)
+        return (float(self.log_s_angle.min() + self.log_s_band.min()),
+                float(self.log_s_angle.max() + self.log_s_band.max()))
 
 
 def stone_state(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T_amb, c_amb,
@@ -246,6 +261,7 @@ def stone_state(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T_am
     The Strouhal number uses the emitted frequency f_e = f (1 - M_a cos theta) of each
     observed band centre f (Doppler shift of the moving source). With
     ``flight_effect="sae_arp876"`` the effective velocity is the static one, Ve = Vj.
+    log10 S is kept as the sum of a band part, log10 f, and an angle part (StoneState).
     """
     if flight_effect not in FLIGHT_EFFECTS:
         raise ModelRangeError(f"Stone jet mixing: flight_effect = {flight_effect!r}; allowed: {FLIGHT_EFFECTS}")
@@ -265,17 +281,18 @@ def stone_state(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T_am
             f"Stone jet mixing: effective angle theta' = {theta_eff.max():.1f} deg above the table's "
             f"{THETA_EFF_MAX_DEG:.0f} deg (Vj/c = {vr:.2f})")
     D = np.sqrt(4.0 * jet_area / np.pi)
-    f_emitted = f[None, :] * (1.0 - flight_mach * np.cos(theta))[:, None]
     temperature_factor = (jet_T_total / T_amb) ** (0.4 * (1.0 + np.cos(np.radians(theta_eff))))
-    strouhal = f_emitted * D / Ve * temperature_factor[:, None]
-    log_s = np.log10(strouhal)
+    state = StoneState(vr, ver, float(density_exponent(ver)), theta_eff, np.log10(f),
+                       np.log10((1.0 - flight_mach * np.cos(theta)) * (D / Ve)
+                                * temperature_factor))
     lo, hi = LOG_S_TABLE
-    if np.any(log_s < lo) or np.any(log_s > hi):
+    s_min, s_max = state.log_s_range
+    if s_min < lo or s_max > hi:
         raise ModelRangeError(
-            f"Stone jet mixing: log10 Strouhal number in [{log_s.min():.2f}, {log_s.max():.2f}] "
+            f"Stone jet mixing: log10 Strouhal number in [{s_min:.2f}, {s_max:.2f}] "
             f"leaves the table range [{lo}, {hi}] (f = {f.min():.0f}-{f.max():.0f} Hz, "
             f"D = {D:.3f} m, Ve = {Ve:.1f} m/s)")
-    return StoneState(vr, ver, float(density_exponent(ver)), theta_eff, log_s)
+    return state
 
 
 def component_levels(component: StoneComponent, state: StoneState, theta, jet_density,
@@ -315,19 +332,20 @@ def _cell(breakpoints, x):
 
 
 @njit(cache=True, nogil=True)
-def _band_mean_square(log_s, theta_eff_deg, levels, log_s_nodes, theta_nodes, table):
+def _band_mean_square(log_s_angle, log_s_band, theta_eff_deg, levels, log_s_nodes, theta_nodes,
+                      table):
     """(S8)-(S9): sum over the components c of p_ref^2 10^((levels[c] + T_c)/10) [Pa^2],
     shape (n_theta, n_f), with T_c(log10 S, theta') bilinear in ``table[c]`` (n_s, n_theta')
-    on the breakpoints ``log_s_nodes`` x ``theta_nodes``; ``levels`` (n_c, n_theta) from
-    :func:`component_levels`."""
-    n_theta, n_f = log_s.shape
+    on the breakpoints ``log_s_nodes`` x ``theta_nodes`` and log10 S = log_s_angle[theta] +
+    log_s_band[f] (StoneState); ``levels`` (n_c, n_theta) from :func:`component_levels`."""
+    n_theta, n_f = log_s_angle.size, log_s_band.size
     out = np.zeros((n_theta, n_f))
     p_ref2 = P_REF * P_REF
     ln10_10 = math.log(10.0) / 10.0
     for i in range(n_theta):
         j, v = _cell(theta_nodes, theta_eff_deg[i])
         for b in range(n_f):
-            k, u = _cell(log_s_nodes, log_s[i, b])
+            k, u = _cell(log_s_nodes, log_s_angle[i] + log_s_band[b])
             one_u, one_v = 1.0 - u, 1.0 - v
             for c in range(table.shape[0]):
                 t_c = (one_u * one_v * table[c, k, j] + u * one_v * table[c, k + 1, j]
@@ -376,7 +394,7 @@ def stone_mean_square_pressure(f, theta, jet_velocity, jet_T_total, jet_density,
     levels = np.stack([component_levels(COMPONENTS[name], state, theta, jet_density, jet_area,
                                         flight_mach, rho_amb, c_amb, distance, flight_effect)
                        for name in components])
-    total = _band_mean_square(state.log_s, state.theta_eff_deg, levels,
+    total = _band_mean_square(state.log_s_angle, state.log_s_band, state.theta_eff_deg, levels,
                               *_component_tables(tuple(components)))
     if flight_effect == "sae_arp876":
         from .sae_arp876 import forward_velocity_index
@@ -394,8 +412,9 @@ def stone_warnings(f, theta, jet_velocity, jet_T_total, jet_area, flight_mach, T
                         flight_effect)
     out = []
     lo, hi = LOG_S_FINE
-    if state.log_s.min() < lo or state.log_s.max() > hi:
-        out.append(f"Stone: log10 Strouhal number range [{state.log_s.min():.2f}, {state.log_s.max():.2f}] "
+    s_min, s_max = state.log_s_range
+    if s_min < lo or s_max > hi:
+        out.append(f"Stone: log10 Strouhal number range [{s_min:.2f}, {s_max:.2f}] "
                    f"extends beyond the finely tabulated [{lo}, {hi}]; those bands are interpolated "
                    f"towards the table's end rows at +/-3.6")
     if state.theta_eff_deg.max() > THETA_EFF_FINE_DEG:
