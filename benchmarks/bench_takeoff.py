@@ -248,4 +248,9 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    # as the enoise command (orchestrator.cli.entry): the FMUs ran in this process, whose
+    # interpreter shutdown pythonfmu FMUs can abort; every figure is printed by now
+    exit_code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(int(exit_code or 0))
