@@ -425,8 +425,9 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
 def _spectra_compiled(f, doppler, broadband, bpf, tones, fall_off, lo, hi, ordered,
                       combination, breaks, scale, exponent):
     """(spectrum, continuous part) [Pa^2 at 1 m], each (n_theta, n_f), of the emission angles'
-    Doppler factors 1 - M_0 cos theta: the broadband spectrum shape (Fig. 5) of each (theta,
-    f) pair's emitted frequency f_e = f (1 - M_0 cos theta) times ``broadband`` (n_theta), the
+    Doppler factors 1 - M_0 cos theta: the broadband spectrum shape (Fig. 5,
+    :func:`broadband_spectrum_db`) of each (theta, f) pair's emitted frequency
+    f_e = f (1 - M_0 cos theta) times ``broadband`` (n_theta), the
     rotor-stator tone harmonics (``tones`` (n_kinds, n_theta) times ``fall_off`` (n_h)) added
     to the band holding each one's observed frequency h f_b / (1 - M_0 cos theta), and the
     combination tones (``combination`` (n_theta), empty if none, times

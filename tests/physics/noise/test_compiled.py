@@ -184,8 +184,9 @@ def _files(root: Path) -> set:
 
 def test_compile_cache_outside_a_read_only_package(tmp_path):
     """The package copied to two fresh folders, made read-only (as an extracted FMU without
-    write access); the noise kernel, the compiled airframe, jet-mixing and fan spectra and the flight model's
-    compiled aerodynamics: the first process compiles and writes its cache only into the cache folder
+    write access); the noise kernel, the compiled airframe, jet-mixing and fan spectra and
+    the flight model's compiled aerodynamics: the first process compiles and writes its
+    cache only into the cache folder
     ($ENOISE_NUMBA_CACHE_DIR/...), nothing into the package; the second, from the other
     folder, loads from that cache (cache hits, no compilation)."""
     repo = Path(__file__).resolve().parents[3]
