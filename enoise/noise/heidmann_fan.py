@@ -242,13 +242,14 @@ def _combination_tone_terms(mtr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     above (s3 lg x + o3): tone k is 10^((F1_k + F3_k)/10) = 10^((F1_k + o)/10) x^(s/10)."""
     _, c = read_table("fan_noise", "heidmann_combination_tone_coefficients.csv")
     lm = math.log10(mtr)
-    rows = [(1.0 / 2.0**k, s1 * lm + o1 if mtr < m_break else s2 * lm + o2, (s4, o4), (s3, o3))
-            for k, m_break, s1, o1, s2, o2, s3, o3, s4, o4 in c]
-    breaks = np.array([r[0] for r in rows])
-    scale = np.array([[math.exp((f1 + o) * LN10_10) for _, o in r[2:]] for r in rows
-                      for f1 in (r[1],)]).reshape(-1, 2)
-    exponent = np.array([[slope / 10.0 for slope, _ in r[2:]] for r in rows]).reshape(-1, 2)
-    return breaks, scale, exponent
+    breaks, scale, exponent = [], [], []
+    for k, m_break, s1, o1, s2, o2, s3, o3, s4, o4 in c:
+        f1 = s1 * lm + o1 if mtr < m_break else s2 * lm + o2
+        breaks.append(1.0 / 2.0**k)
+        scale.append((math.exp((f1 + o4) * LN10_10), math.exp((f1 + o3) * LN10_10)))
+        exponent.append((s4 / 10.0, s3 / 10.0))
+    return (np.array(breaks), np.array(scale).reshape(-1, 2),
+            np.array(exponent).reshape(-1, 2))
 
 
 @register_jitable
@@ -410,15 +411,16 @@ def _fan_parts(f, theta, state, flight_mach, T_amb, p_amb, components, n_harmoni
     cut = is_cut_off(state)
     fall_off = np.array([math.exp(-harmonic_fall_off(h, cut, igv) * LN10_10)
                          for h in range(1, n_h + 1)])
-    combination = np.zeros(0)   # P_ref^2 10^(L(theta)/10) of the combination tones, if any
+    # P_ref^2 10^(L(theta)/10) of the combination tones and their terms; none: empty
+    combination, terms = np.zeros(0), (np.zeros(0), np.zeros((0, 2)), np.zeros((0, 2)))
     if "combination_tones" in components and mtr >= 1.0:
         lvl = (base + _directivity("heidmann_combination_tone_directivity.csv", theta)
                + (-5.0 if igv else 0.0))
-        combination = P_REF**2 * np.exp(lvl * LN10_10)
+        combination, terms = P_REF**2 * np.exp(lvl * LN10_10), _combination_tone_terms(mtr)
     lo, hi = band_edges(f)
     return _spectra_compiled(f, doppler, P_REF**2 * broadband, bpf,
                              np.array(tones).reshape(len(tones), theta.size), fall_off, lo, hi,
-                             _ordered(f), combination, *_combination_tone_terms(mtr))
+                             _ordered(f), combination, *terms)
 
 
 @njit(cache=True, nogil=True)

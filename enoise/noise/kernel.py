@@ -1071,5 +1071,3 @@ def table_source_levels(receiver_x, receiver_y, receiver_height: float, source_p
         raise ModelRangeError("source spectrum is non-finite or negative")
     return SourceLevels(LA=LA, energy=energy, r1=r1, doppler=doppler, near_field=near,
                         band_p2=band_p2)
-
-
