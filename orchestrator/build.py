@@ -38,7 +38,6 @@ import math
 import os
 import subprocess
 import sys
-import tempfile
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
@@ -47,6 +46,8 @@ from enoise.constants import FOOT, KNOT
 from enoise.errors import EnoiseError
 from enoise_fmi.ranges import ranges_of
 from enoise.results import write_text_atomic
+
+from .signals import temporary_folder
 
 __all__ = ["BuildError", "build_fmu", "build_fmu3", "build_all", "source_hash", "default_build_dir",
            "PROJECT_ROOT", "FMU_DIR", "DEMO_DIR"]
@@ -476,8 +477,7 @@ def build_fmu(script: Path, out_dir: Path | None = None) -> Path:
         if target.is_file() and hash_file.is_file() and hash_file.read_text().strip() == digest:
             return target
         units, _, guarded = _slave_class_info(script)
-        with tempfile.TemporaryDirectory(prefix=f".build-{name}-", dir=out_dir) as tmp:
-            work = Path(tmp)
+        with temporary_folder(f".build-{name}-", dir=out_dir) as work:
             raw = _pythonfmu_build(script, work, state=guarded)
             with zipfile.ZipFile(raw) as z:
                 md = z.read("modelDescription.xml")
@@ -534,8 +534,7 @@ def build_fmu3(script: Path, out_dir: Path | None = None) -> Path:
         if target.is_file() and hash_file.is_file() and hash_file.read_text().strip() == digest:
             return target
         units, _, _ = _slave_class_info(script)
-        with tempfile.TemporaryDirectory(prefix=f".build3-{name}-", dir=out_dir) as tmp:
-            work = Path(tmp)
+        with temporary_folder(f".build3-{name}-", dir=out_dir) as work:
             src = work / "src"
             src.mkdir()
             inner = src / f"_fmi2_{name}.py"

@@ -15,7 +15,6 @@ import contextlib
 import dataclasses
 import os
 import sys
-import tempfile
 import textwrap
 from pathlib import Path
 
@@ -104,6 +103,7 @@ def cmd_run(args) -> int:
     from .master import run_cases, simulate
 
     from .resultdir import ResultDirLock, prepare_result_dir
+    from .signals import temporary_folder
 
     path = Path(args.file)
     problems = []
@@ -119,9 +119,9 @@ def cmd_run(args) -> int:
     if problems:
         _print_problems("bad input", problems)
         return EXIT_BAD_INPUT
-    with tempfile.TemporaryDirectory(prefix="enoise-ssp-") as workdir:
+    with temporary_folder("enoise-ssp-") as workdir:
         try:
-            cases, result_dir = _load(path, Path(workdir))
+            cases, result_dir = _load(path, workdir)
         except ScenarioError as exc:
             _print_problems(f"{path} is invalid", exc.problems)
             return EXIT_BAD_INPUT

@@ -41,6 +41,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .signals import temporary_folder
+
 __all__ = ["run_cases_dask", "local_cluster", "CaseProgress"]
 
 
@@ -172,8 +174,7 @@ def _run_case(system, shipped: dict | None, timeout: float | None):
     """Dask task: run one case in a child interpreter; return (kind, payload, files) with files
     = {relative path: bytes} of the case's result folder."""
     system = _with_local_fmus(system, shipped or {})
-    with tempfile.TemporaryDirectory(prefix="enoise-case-") as tmp:
-        tmp = Path(tmp)
+    with temporary_folder("enoise-case-") as tmp:
         case_dir = tmp / "case"
         with open(tmp / "in.pkl", "wb") as f:
             pickle.dump((system, str(case_dir)), f)

@@ -10,15 +10,22 @@ writes its results. On leaving, the previous handlers are restored.
 
 :func:`terminate_as_interrupt` makes SIGTERM and SIGHUP raise :class:`Terminated` (a
 KeyboardInterrupt) outside the master, so that a command ending on them still runs its
-clean-up (temporary folders, atomic writers).
+clean-up (temporary folders, atomic writers). :func:`temporary_folder` is a temporary folder
+whose removal such a signal cannot cut short: the stop signals are held back while it is made
+and removed, and delivered after.
 """
 
 from __future__ import annotations
 
+import contextlib
+import shutil
 import signal
+import tempfile
 import threading
+from pathlib import Path
 
-__all__ = ["StopRequests", "Terminated", "terminate_as_interrupt", "raise_terminated", "signal_name", "STOP_SIGNALS"]
+__all__ = ["StopRequests", "Terminated", "terminate_as_interrupt", "raise_terminated", "signal_name",
+           "STOP_SIGNALS", "held_stop_signals", "temporary_folder"]
 
 #: The signals that ask a run to stop.
 STOP_SIGNALS = tuple(s for s in (signal.SIGINT, signal.SIGTERM, getattr(signal, "SIGHUP", None)) if s is not None)
@@ -46,6 +53,44 @@ def terminate_as_interrupt() -> None:
     for s in STOP_SIGNALS:
         if s != signal.SIGINT:
             signal.signal(s, raise_terminated)
+
+
+@contextlib.contextmanager
+def held_stop_signals():
+    """Hold back the stop signals for the ``with`` body: one that arrives meanwhile is recorded
+    (a :class:`StopRequests`) and, when the body ends, handled as it would have been (raised as
+    KeyboardInterrupt / :class:`Terminated`, or passed to an enclosing StopRequests). Python
+    runs signal handlers in the main thread only, so elsewhere nothing needs holding back.
+    (Blocking the signals with ``pthread_sigmask`` would not do: that holds them back from the
+    calling thread only, and the process's other threads, numba's or an FMU's, take them.)"""
+    with StopRequests() as held:
+        yield
+    if held.requested is not None:
+        outer = getattr(signal.getsignal(held.requested), "__self__", None)
+        if not isinstance(outer, StopRequests):  # (an enclosing StopRequests has been told)
+            signal.raise_signal(held.requested)
+
+
+@contextlib.contextmanager
+def temporary_folder(prefix: str, dir: Path | None = None):
+    """A new temporary folder (its Path; in ``dir``, default the system's temporary folder)
+    removed when the ``with`` body ends, however it ends.
+    Unlike :class:`tempfile.TemporaryDirectory` a stop signal (SIGINT, SIGTERM, SIGHUP) that
+    arrives while the folder is made or removed cannot leave it behind: the signal is held
+    back (:func:`held_stop_signals`) until the folder is made or gone, then raised as usual."""
+    with held_stop_signals():
+        path = Path(tempfile.mkdtemp(prefix=prefix, dir=dir))
+    try:
+        yield path
+    finally:
+        try:
+            with held_stop_signals():
+                shutil.rmtree(path, ignore_errors=True)
+        except KeyboardInterrupt:  # raised just before the signals were held: remove, then raise
+            if path.exists():
+                with held_stop_signals():
+                    shutil.rmtree(path, ignore_errors=True)
+            raise
 
 
 class StopRequests:

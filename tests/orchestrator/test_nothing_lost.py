@@ -257,6 +257,40 @@ def test_signals_end_the_run_interrupted_with_results(demo_fmus, tmp_path, signa
     assert _leftovers(run, tmp_path / "tmp") == [] and list((tmp_path / "tmp").iterdir()) == []
 
 
+@pytest.mark.parametrize("name", ["SIGINT", "SIGTERM", "SIGHUP"])
+def test_a_signal_during_the_temporary_folders_removal_leaves_nothing(tmp_path, monkeypatch, name):
+    """A stop signal that arrives while the command's temporary folder is being removed (the
+    run already over, as when SIGTERM, SIGINT and SIGHUP come 0.02 s apart): the removal
+    finishes, then the signal is raised. The signal is sent from inside the removal, so the
+    race is not left to timing. Reference: the exit-code contract above (no temporary folder
+    left); tolerance: none."""
+    import shutil
+
+    from orchestrator import signals
+
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    monkeypatch.setattr(signals.tempfile, "tempdir", None)
+    real_rmtree = shutil.rmtree
+    sent = []
+
+    def rmtree_signalled(path, *args, **kwargs):
+        os.kill(os.getpid(), getattr(signal, name))
+        sent.append(name)
+        real_rmtree(path, *args, **kwargs)
+
+    monkeypatch.setattr(signals.shutil, "rmtree", rmtree_signalled)
+    handler = signal.default_int_handler if name == "SIGINT" else signals.raise_terminated
+    old = signal.signal(getattr(signal, name), handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with signals.temporary_folder("enoise-ssp-") as folder:
+                (folder / "inner").mkdir()
+                (folder / "inner" / "file.bin").write_bytes(b"x" * 1000)
+    finally:
+        signal.signal(getattr(signal, name), old)
+    assert sent == [name] and not folder.exists() and list(tmp_path.iterdir()) == []
+
+
 def _sweep_pids(top: Path, n: int) -> list[int]:
     """The worker pids (from the case folders' lock files) once n workers run."""
     deadline = time.monotonic() + 90
