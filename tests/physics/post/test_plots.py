@@ -112,3 +112,40 @@ def test_source_figures_drawn_by_the_worker_process_equal_those_drawn_here(tmp_p
     assert sum(n.startswith("sources_obs") for n in names) == 3
     for a, b, c, d in zip(by_worker, here, fallback, prestarted):
         assert a.read_bytes() == b.read_bytes() == c.read_bytes() == d.read_bytes(), a.name
+
+
+def test_each_observers_source_figure_equals_a_figure_of_its_own(tmp_path):
+    """The observers' source figures are drawn on one figure, its curves replaced for each:
+    the third observer's file, drawn after two others whose sound arrives 500 s later and
+    20 dB louder (other axis limits), is the same PNG byte for byte as when it is the only
+    observer drawn (the first two made inaudible, so they are skipped).
+    Reference: matplotlib's Agg output of a new figure; tolerance: none."""
+    from enoise.post.figures import FLOOR_DB, sources_figures
+    from enoise.post.result import load_result
+
+    res = load_result(write_takeoff_folder(tmp_path / "s", sources=True))
+
+    class FirstTwoLaterAndLouder:
+        label = res.label
+        silent = False
+
+        def n(self, key):
+            value = res.n(key)
+            if key in ("obs_LA", "obs_source_LA", "obs_t_reception"):
+                value = np.array(value, float)
+                first_two = (slice(None), slice(None), slice(0, 2)) if value.ndim == 3 else (
+                    slice(None), slice(0, 2))
+                value[first_two] += 500.0 if key == "obs_t_reception" else 20.0
+                if key == "obs_LA" and self.silent:
+                    value[:, :2] = FLOOR_DB - 1.0
+            return value
+
+    after_others = sources_figures(FirstTwoLaterAndLouder(), tmp_path / "all")
+    assert [p.name for p in after_others] == ["sources_obs1.png", "sources_obs2.png",
+                                              "sources_obs3.png"]
+    only_the_third = FirstTwoLaterAndLouder()
+    only_the_third.silent = True
+    alone = sources_figures(only_the_third, tmp_path / "alone")
+    assert [p.name for p in alone] == ["sources_obs3.png"]
+    assert alone[0].read_bytes() == after_others[2].read_bytes()
+    assert after_others[0].read_bytes() != after_others[2].read_bytes()
