@@ -134,10 +134,12 @@ class ContourGeometry:
         return asdict(self)
 
 
-def contour_geometry(x, y, level_grid, level: float, metric: str = "") -> ContourGeometry:
+def contour_geometry(x, y, level_grid, level: float, metric: str = "",
+                     polygons=None) -> ContourGeometry:
     """:class:`ContourGeometry` of the region ``level_grid >= level`` (see
-    :func:`contour_polygons`); an empty region has zero area, length and width."""
-    mp = contour_polygons(x, y, level_grid, level)
+    :func:`contour_polygons`, or its result ``polygons`` when already at hand); an empty
+    region has zero area, length and width."""
+    mp = contour_polygons(x, y, level_grid, level) if polygons is None else polygons
     cut = cut_by_grid_edge(level_grid, level)
     if mp.is_empty:
         nan = float("nan")

@@ -41,7 +41,7 @@ def contour_features(x, y, grid, levels, metric: str, to_wgs84: RunwayToWGS84) -
         mp = contour_polygons(x, y, grid, level)
         if mp.is_empty:
             continue
-        geo = contour_geometry(x, y, grid, level, metric)
+        geo = contour_geometry(x, y, grid, level, metric, polygons=mp)
         polygons = [[_ring(p.exterior.coords, to_wgs84, True)]
                     + [_ring(h.coords, to_wgs84, False) for h in p.interiors] for p in mp.geoms]
         features.append({
