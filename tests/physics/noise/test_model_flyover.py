@@ -127,6 +127,37 @@ def test_observers_match_grid_and_result_file(tmp_path):
     assert np.all(early["LA_max"] == -100.0) and np.all(early["SEL"] == -100.0)
 
 
+def test_observer_levels_at_any_time_equal_the_per_observer_interpolation():
+    """The observers' causal outputs at times before, at, between and after the samples'
+    reception times (times within the flight: part of the sound not yet received) equal, to the bit, the
+    per-observer definition: LA and OASPL by metrics.level_at_reception_time over the samples
+    (numpy.interp between the bracketing samples), LA,max the largest received level and the
+    level arriving, SEL from the exposure received. Reference: metrics.level_at_reception_time
+    and metrics.level_from_energy; tolerance: none (identical floats)."""
+    from enoise.noise import metrics
+
+    p = NoiseParameters(grid=GRID, observers=Observers((0.0, 500.0, -800.0), (0.0, -300.0, 900.0)),
+                        ground=False)
+    m = NoiseModel(p)
+    fly(m, 100.0, directive(m.f), dx=100.0)
+    hist = m._obs_history
+    n = hist.n
+    tr = hist.t_reception[:n]
+    times = np.concatenate([tr[::7].ravel(), tr[::5].ravel() + 0.013, [tr.min() - 1.0, tr.max() + 1.0]])
+    for t in times:
+        out = m.observer_levels(float(t))
+        for k in range(3):
+            received = tr[:, k] <= t
+            la = metrics.level_at_reception_time(tr[:, k], hist.LA[:n, k], t)
+            oaspl = metrics.level_at_reception_time(tr[:, k], hist.OASPL[:n, k], t)
+            exposure = float(np.sum(hist.exposure_running_sum[:n, k][received][-1:]))
+            assert out["LA"][k] == la and out["OASPL"][k] == oaspl, (t, k)
+            la_max = max(float(np.max(hist.LA[:n, k][received], initial=-100.0)), la)
+            assert out["LA_max"][k] == la_max, (t, k)
+            assert out["SEL"][k] == metrics.level_from_energy(
+                exposure / metrics.SEL_REFERENCE_DURATION), (t, k)
+
+
 @pytest.mark.parametrize("kwargs, match", [
     (dict(f_min=20.0), "frequency range"),
     (dict(f_max=20000.0), "frequency range"),
