@@ -102,8 +102,10 @@ def _json_default(obj: Any) -> Any:
     raise TypeError(f"object of type {type(obj).__name__} is not JSON serialisable")
 
 
-def write_json_atomic(path: str | os.PathLike, obj: Any) -> Path:
-    """Write ``obj`` as indented JSON to ``path`` atomically.
+def write_json_atomic(path: str | os.PathLike, obj: Any, compact: bool = False) -> Path:
+    """Write ``obj`` as indented JSON to ``path`` atomically (``compact``: without indents
+    or spaces, for large files such as GeoJSON geometry: a tenth of the size, written by
+    the json module's C encoder).
 
     Paths, numpy scalars and arrays are converted; non-finite floats are written as ``null``
     (JSON has no NaN), so the file is strict JSON any tool can read.
@@ -118,7 +120,8 @@ def write_json_atomic(path: str | os.PathLike, obj: Any) -> Path:
             return [clean(v) for v in o]
         return o
 
-    text = json.dumps(clean(obj), indent=2, default=_json_default, allow_nan=False)
+    layout = dict(separators=(",", ":")) if compact else dict(indent=2)
+    text = json.dumps(clean(obj), default=_json_default, allow_nan=False, **layout)
     return write_text_atomic(path, text + "\n")
 
 

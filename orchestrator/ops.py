@@ -610,7 +610,7 @@ def write_outputs(result_dir: Path, res: dict, summary: dict) -> list[Path]:
         header_comment="metric per row block: " + ", ".join(
             f"rows {i * len(CONTOUR_LEVELS) + 1}-{(i + 1) * len(CONTOUR_LEVELS)} {m}"
             for i, m in enumerate(("Lden", "DNL", "Lnight")))))
-    files.append(write_json_atomic(result_dir / "ops_contours.geojson", _geojson(res)))
+    files.append(write_json_atomic(result_dir / "ops_contours.geojson", _geojson(res), compact=True))
     files.append(write_json_atomic(result_dir / "ops_summary.json", summary))
     csv_lines = ["section,item,quantity,value,unit"]
     for m in summary["movements"]:

@@ -92,5 +92,5 @@ def contours_geojson(res: ResultFolder, site: Site, levels=TABLE_LEVELS) -> dict
 def write_contours_geojson(res: ResultFolder, site: Site, path: Path | None = None, levels=TABLE_LEVELS) -> Path:
     """Write :func:`contours_geojson` to ``path`` (default ``<folder>/contours.geojson``)."""
     path = Path(path) if path is not None else res.path / "contours.geojson"
-    write_json_atomic(path, contours_geojson(res, site, levels))
+    write_json_atomic(path, contours_geojson(res, site, levels), compact=True)
     return path
