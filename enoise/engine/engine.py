@@ -28,7 +28,7 @@ from ..errors import ConvergenceError, ModelRangeError
 from .afterburner import afterburner_s
 from .cycle import SFC_CONVERSION, T_SLS, DesignPoint, F100Parameters, design_point
 from .gas_properties import gamma_s
-from .inlet import freestream_total, ram_recovery_s
+from .inlet import freestream_total_compiled, ram_recovery_s
 from .installation import F16Installation
 from .nozzle import exhaust_s, throat_flow_s
 from .off_design import GasGenerator, SteadySolver, operating_condition
@@ -106,7 +106,7 @@ class _Branch:
         self.solver_oc = None  # operating condition of the last steady solve
 
     def boundary(self, mach, p_amb, T_amb):
-        Tt0, Pt0, V0 = freestream_total(T_amb, p_amb, mach)
+        Tt0, Pt0, V0 = freestream_total_compiled(T_amb, p_amb, mach)
         rec = ram_recovery_s(mach)
         if self.installed:
             rec *= self.inst.inlet_recovery(mach)

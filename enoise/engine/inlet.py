@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from ..errors import ModelRangeError
+from ._jit import jitable, kernel
 from .gas_properties import R_s, T_from_h_s, gamma_s, h_s, phi_s
 
 
@@ -34,6 +35,7 @@ def ram_recovery_s(mach):
     return 1.0 if mach <= 1.0 else 1.0 - 0.075 * (mach - 1.0) ** 1.35
 
 
+@jitable
 def freestream_total(T0, p0, mach):
     """Free-stream total temperature [K], total pressure [Pa] and speed [m/s] (scalar).
 
@@ -49,3 +51,10 @@ def freestream_total(T0, p0, mach):
     Tt0 = T_from_h_s(h_s(T0, 0.0) + 0.5 * V0 * V0, 0.0, T0 * (1.0 + 0.2 * mach * mach))
     Pt0 = p0 * math.exp((phi_s(Tt0, 0.0) - phi_s(T0, 0.0)) / R)
     return Tt0, Pt0, V0
+
+
+@kernel
+def freestream_total_compiled(T0, p0, mach):
+    """:func:`freestream_total` compiled: for Python callers one call instead of the Python
+    arithmetic of its gas-property look-ups and Newton iteration (the same operations)."""
+    return freestream_total(T0, p0, mach)

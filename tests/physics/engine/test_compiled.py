@@ -65,6 +65,18 @@ def test_compiled_residuals_equal_interpreted_source(engine):
     assert worst < 1e-13
 
 
+
+def test_compiled_freestream_total_equals_interpreted_source():
+    """inlet.freestream_total_compiled (what the engine's boundary conditions call) against
+    the interpreted freestream_total: Tt0, Pt0, V0 identical floats from Mach 0 to 2 and
+    -60 to +50 C. Reference: the Python source; tolerance: none."""
+    from enoise.engine.inlet import freestream_total, freestream_total_compiled
+
+    for mach in np.linspace(0.0, 2.0, 21):
+        for T0 in (213.15, 250.0, 288.15, 323.15):
+            for p0 in (19330.0, 101325.0):
+                assert freestream_total_compiled(T0, p0, mach) == freestream_total(T0, p0, mach)
+
 def test_compiled_newton_matches_python_newton(engine):
     """newton_kernel and off_design.newton (numpy.linalg.solve) from the design point without
     a Jacobian converge to the same match: unknowns within 1e-8 (the residual tolerance 1e-10
