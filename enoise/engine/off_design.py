@@ -194,11 +194,9 @@ class GasGenerator:
         else:
             evaluate_kernel(xa, oa, True, float(n_physical[0]), float(n_physical[1]),
                             self.kernel_data, r)
-        r = r.tolist()
-        out = tuple(r[:N_RESIDUALS])
         if not full:
-            return out
-        return out, dict(zip(STATION_NAMES, r[N_RESIDUALS:]))
+            return tuple(r.tolist())
+        return residuals_and_stations(r)
 
     # ------------------------------------------------------------------------------------
     def steady_residual(self, x, oc, control):
@@ -583,6 +581,22 @@ def newton_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data, tol, max_iter, ma
     return x, J, True, False, norm, n_eval
 
 
+@kernel
+def newton_with_stations_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data, tol, max_iter,
+                                max_step, lower, upper, out):
+    """:func:`newton_kernel`, then evaluate_kernel at the returned x into ``out`` (the full
+    output: residuals and stations; the transient system's x expanded as in _system)."""
+    x, J, has_J, ok, res, n_eval = newton_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data,
+                                                 tol, max_iter, max_step, lower, upper)
+    transient = system == SYSTEM_TRANSIENT
+    if transient:
+        x9 = np.array([0.0, x[0], 0.0, x[1], x[2], x[3], x[4], x[5], x[6]])
+    else:
+        x9 = x
+    evaluate_kernel(x9, oc, transient, n1, n2, data, out)
+    return x, J, has_J, ok, res, n_eval
+
+
 def solve_system(gg, system, x0, J0, oc, n1=0.0, n2=0.0, wf=0.0, max_step=None, lower=None,
                  upper=None):
     """Run newton_kernel on gg's system from x0 (and J0, None for none); returns (x, J or None,
@@ -594,6 +608,30 @@ def solve_system(gg, system, x0, J0, oc, n1=0.0, n2=0.0, wf=0.0, max_step=None, 
         np.array(oc, dtype=float), float(n1), float(n2), float(wf), gg.kernel_data, TOLERANCE, 40,
         max_step, lower, upper)
     return x, (J if has_J else None), bool(ok), float(res), int(n_eval)
+
+
+def residuals_and_stations(full):
+    """(residuals tuple, {station name: value}) of a full output array of evaluate_kernel
+    (N_RESIDUALS residuals, then the N_STATIONS station values)."""
+    r = full.tolist()
+    return tuple(r[:N_RESIDUALS]), dict(zip(STATION_NAMES, r[N_RESIDUALS:]))
+
+
+def solve_system_with_stations(gg, system, x0, J0, oc, n1=0.0, n2=0.0, wf=0.0, max_step=None,
+                               lower=None, upper=None):
+    """:func:`solve_system`, and the matching equations evaluated at its last iterate, as
+    GasGenerator.evaluate(..., full=True) gives them there (in the transient system at the
+    gas-path unknowns with the spool speeds n1, n2): (x, J or None, converged, residual,
+    n_evaluations, residuals, stations), in one compiled call."""
+    has_J = J0 is not None
+    n = len(x0)
+    full = np.empty(N_RESIDUALS + N_STATIONS)
+    x, J, has_J, ok, res, n_eval = newton_with_stations_kernel(
+        system, np.array(x0, dtype=float), J0 if has_J else np.zeros((n, n)), has_J,
+        np.array(oc, dtype=float), float(n1), float(n2), float(wf), gg.kernel_data, TOLERANCE, 40,
+        max_step, lower, upper, full)
+    r, st = residuals_and_stations(full)
+    return x, (J if has_J else None), bool(ok), float(res), int(n_eval), r, st
 
 
 # ----------------------------------------------------------------------------------------
@@ -712,8 +750,9 @@ class SteadySolver:
         self.control = CONTROL_FAN_SPEED
 
     def _solve_mode(self, oc, control, x0, J0):
-        return solve_system(self.gg, control, x0, J0, oc, max_step=_MAX_STEP, lower=_LOWER,
-                            upper=_UPPER)
+        """solve_system_with_stations in control mode ``control``."""
+        return solve_system_with_stations(self.gg, control, x0, J0, oc, max_step=_MAX_STEP,
+                                          lower=_LOWER, upper=_UPPER)
 
     def _solve_active_set(self, oc, x0, J0, control):
         """Solve with the control mode switched until consistent (max 6 switches).
@@ -723,12 +762,11 @@ class SteadySolver:
         total = 0
         st = None
         for _ in range(6):
-            x, J, ok, res, n = self._solve_mode(oc, control, x0, J0)
+            x, J, ok, res, n, r, st = self._solve_mode(oc, control, x0, J0)
             total += n
             if not ok:
                 return x, J, ok, res, control, total, None
-            r, st = self.gg.evaluate(x, oc, full=True)
-            total += 1
+            total += 1   # the evaluation at the solution, for the stations
             new = select_control(r, control)
             if new == control:
                 return x, J, ok, res, control, total, st

@@ -31,7 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .off_design import I_SURPLUS_HP, I_SURPLUS_LP, SYSTEM_TRANSIENT, GasGenerator, solve_system
+from .off_design import (I_SURPLUS_HP, I_SURPLUS_LP, SYSTEM_TRANSIENT, GasGenerator,
+                         solve_system_with_stations)
 
 _MAX_STEP6 = np.array([0.4, 0.4, 0.3, 0.6, 0.6, 0.15, 0.1])
 _LOWER6 = np.array([0.3, 0.3, 0.05, 1.05, 1.02, 0.25, 0.2])
@@ -75,11 +76,9 @@ class SpoolDynamics:
         Returns (x8, converged, residual, surplus_hp [W], surplus_lp [W], stations dict).
         """
         gg = self.gg
-        npair = (n1, n2)
-        x6, J6, ok, res, _ = solve_system(gg, SYSTEM_TRANSIENT, self.x6, self.J6, oc, n1, n2, wf,
-                                          max_step=_MAX_STEP6, lower=_LOWER6, upper=_UPPER6)
-        x8 = (0.0, x6[0], 0.0, x6[1], x6[2], x6[3], x6[4], x6[5], x6[6])
-        r, st = gg.evaluate(x8, oc, npair, full=True)
+        x6, J6, ok, res, _, r, st = solve_system_with_stations(
+            gg, SYSTEM_TRANSIENT, self.x6, self.J6, oc, n1, n2, wf, max_step=_MAX_STEP6,
+            lower=_LOWER6, upper=_UPPER6)
         if ok:
             self.x6, self.J6 = x6, J6
         x8 = np.array([st["Nc1"], x6[0], st["Nc2"], x6[1], x6[2], x6[3], x6[4], x6[5], x6[6]])

@@ -18,6 +18,7 @@ import pytest
 
 from enoise.atmosphere import state
 from enoise.engine import off_design as od
+from enoise.engine import transient as tr
 from enoise.engine.engine import F100Engine
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -65,7 +66,6 @@ def test_compiled_residuals_equal_interpreted_source(engine):
     assert worst < 1e-13
 
 
-
 def test_compiled_freestream_total_equals_interpreted_source():
     """inlet.freestream_total_compiled (what the engine's boundary conditions call) against
     the interpreted freestream_total: Tt0, Pt0, V0 identical floats from Mach 0 to 2 and
@@ -95,6 +95,33 @@ def test_compiled_newton_matches_python_newton(engine):
         assert ok_b and res_a < 1e-10 and res_b < 1e-10
         np.testing.assert_allclose(xb, xa, rtol=0.0, atol=1e-8)
         np.testing.assert_allclose(xb, x_ref, rtol=0.0, atol=1e-8)
+
+
+def test_solve_with_stations_equals_solve_then_evaluate(engine):
+    """solve_system_with_stations (one compiled call) against solve_system followed by
+    GasGenerator.evaluate(full=True) at its solution, steady at every operating point and
+    the transient gas path at 95 % of the spool speeds: the same unknowns, residuals and
+    stations, identical floats. Reference: the two-call form; tolerance: none."""
+    gg = engine.gg
+    for pt in POINTS:
+        x_ref, oc, control = _condition(engine, *pt)
+        kw = dict(max_step=od._MAX_STEP, lower=od._LOWER, upper=od._UPPER)
+        x, J, ok, res, n = od.solve_system(gg, control, x_ref, None, oc, **kw)
+        x2, J2, ok2, res2, n2, r2, st2 = od.solve_system_with_stations(gg, control, x_ref, None,
+                                                                        oc, **kw)
+        r, st = gg.evaluate(x, oc, full=True)
+        assert np.array_equal(x, x2) and (ok, res, n) == (ok2, res2, n2)
+        assert r == r2 and st == st2
+        x6 = np.array([x_ref[1], x_ref[3], x_ref[4], x_ref[5], x_ref[6], x_ref[7], x_ref[8]])
+        n1, n2, wf = 0.95, 0.95, st["Wf"]
+        kw = dict(max_step=tr._MAX_STEP6, lower=tr._LOWER6, upper=tr._UPPER6)
+        y, _, ok, res, n = od.solve_system(gg, od.SYSTEM_TRANSIENT, x6, None, oc, n1, n2, wf, **kw)
+        y2, _, ok2, res2, n_2, r2, st2 = od.solve_system_with_stations(
+            gg, od.SYSTEM_TRANSIENT, x6, None, oc, n1, n2, wf, **kw)
+        x8 = (0.0, y[0], 0.0, y[1], y[2], y[3], y[4], y[5], y[6])
+        r, st = gg.evaluate(x8, oc, (n1, n2), full=True)
+        assert np.array_equal(y, y2) and (ok, res, n) == (ok2, res2, n_2)
+        assert r == r2 and st == st2
 
 
 def test_linear_solver_against_numpy():
