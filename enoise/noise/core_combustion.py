@@ -153,10 +153,15 @@ def core_combustion_warnings(f, theta, state: CombustorState, flight_mach, T_amb
     """Soft validity-limit messages (empty list if none); raises ModelRangeError as the spectrum."""
     f, theta, m0, t0, p0 = _check(f, theta, state, flight_mach, T_amb, p_amb)
     _, s = read_table("core_noise", "sae_arp876_core_spectrum.csv")
-    x = np.log10(f[None, :] * (1.0 - m0 * np.cos(theta))[:, None] / PEAK_FREQUENCY)
+    # log10(f (1 - M cos theta) / f_p) over every (theta, f) pair: its extremes are those of
+    # f and of the Doppler factor (positive below Mach 1; a rounded product, quotient and
+    # logarithm are monotonic in each factor), so no (theta, f) array is formed
+    doppler = 1.0 - m0 * np.cos(theta)
+    x_min = float(np.log10(f.min() * doppler.min() / PEAK_FREQUENCY))
+    x_max = float(np.log10(f.max() * doppler.max() / PEAK_FREQUENCY))
     out = []
-    if x.min() < s[0, 0] or x.max() > s[-1, 0]:
-        out.append(f"{SOURCE}: log10(f_e/f_p) in [{x.min():.2f}, {x.max():.2f}] beyond the tabulated "
+    if x_min < s[0, 0] or x_max > s[-1, 0]:
+        out.append(f"{SOURCE}: log10(f_e/f_p) in [{x_min:.2f}, {x_max:.2f}] beyond the tabulated "
                    f"[{s[0, 0]}, {s[-1, 0]}] (Zorumski Table III): end rows held")
     if state.Tt_out / state.Tt_in > SOFT_TEMPERATURE_RATIO_MAX:
         out.append(f"{SOURCE}: combustor temperature ratio {state.Tt_out / state.Tt_in:.2f} above "

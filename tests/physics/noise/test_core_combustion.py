@@ -97,3 +97,26 @@ def test_hard_limits():
     msgs = cc.core_combustion_warnings(F_BANDS, [1.0], cc.CombustorState(40, 400, 1700, 5e6, 700),
                                        0.0, 288.15, 101325.0)
     assert any("temperature ratio" in m for m in msgs) and any("pressure ratio" in m for m in msgs)
+
+
+def test_spectrum_range_warning_from_the_extremes_equals_the_full_array():
+    """The soft warning on log10(f_e/f_p) beyond Zorumski Table III names the range of every
+    (theta, f) pair; taken from the extremes of f and of the Doppler factor it is the range
+    of the full (theta, f) array of log10(f (1 - M cos theta) / f_p), to the bit, at Mach 0,
+    0.3 and 0.9 and for bands up to 40 kHz (beyond the table). Reference: the full array;
+    tolerance: none."""
+    from enoise.noise.source_tables import read_table
+
+    state = cc.CombustorState(40, 800, 1700, 2e6, 700)
+    theta = np.linspace(0.0, np.pi, 181)
+    _, s = read_table("core_noise", "sae_arp876_core_spectrum.csv")
+    wide = np.concatenate([F_BANDS, [12500.0, 20000.0, 40000.0]])
+    for f in (F_BANDS, wide):
+        for mach in (0.0, 0.3, 0.9):
+            x = np.log10(f[None, :] * (1.0 - mach * np.cos(theta))[:, None] / cc.PEAK_FREQUENCY)
+            msgs = [m for m in cc.core_combustion_warnings(f, theta, state, mach, 288.15, 101325.0)
+                    if "log10(f_e/f_p)" in m]
+            beyond = x.min() < s[0, 0] or x.max() > s[-1, 0]
+            assert bool(msgs) == beyond
+            if beyond:
+                assert f"[{x.min():.2f}, {x.max():.2f}]" in msgs[0]
