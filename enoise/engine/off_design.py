@@ -419,16 +419,24 @@ def evaluate_kernel(x, oc, transient, n1, n2, data, out):
 
 
 @jitable
-def _system(x, system, oc, n1, n2, wf, data):
-    """Residual vector of the system solved by newton_kernel (see SYSTEM_TRANSIENT)."""
-    r = np.empty(N_RESIDUALS)
+def _evaluate_system(x, system, oc, n1, n2, data, r):
+    """evaluate_kernel at the unknowns x of ``system`` into r: the 9 of the steady state, or
+    the transient system's 7 gas-path unknowns placed among them (the corrected speeds, which
+    the transient form computes from n1 and n2, at 0)."""
     transient = system == SYSTEM_TRANSIENT   # a run-time value: one compiled evaluate_kernel
     if transient:
         x9 = np.array([0.0, x[0], 0.0, x[1], x[2], x[3], x[4], x[5], x[6]])
     else:
         x9 = x
     evaluate_kernel(x9, oc, transient, n1, n2, data, r)
-    if transient:
+
+
+@jitable
+def _system(x, system, oc, n1, n2, wf, data):
+    """Residual vector of the system solved by newton_kernel (see SYSTEM_TRANSIENT)."""
+    r = np.empty(N_RESIDUALS)
+    _evaluate_system(x, system, oc, n1, n2, data, r)
+    if system == SYSTEM_TRANSIENT:
         return np.array([r[0], r[1], r[3], r[5], r[6], (r[I_WF] - wf) / data[0][26], r[I_CORE_MIXER]])
     if system == CONTROL_FAN_SPEED:
         e7 = r[I_NC1]
@@ -585,29 +593,20 @@ def newton_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data, tol, max_iter, ma
 def newton_with_stations_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data, tol, max_iter,
                                 max_step, lower, upper, out):
     """:func:`newton_kernel`, then evaluate_kernel at the returned x into ``out`` (the full
-    output: residuals and stations; the transient system's x expanded as in _system)."""
+    output: residuals and stations)."""
     x, J, has_J, ok, res, n_eval = newton_kernel(system, x0, J0, has_J, oc, n1, n2, wf, data,
                                                  tol, max_iter, max_step, lower, upper)
-    transient = system == SYSTEM_TRANSIENT
-    if transient:
-        x9 = np.array([0.0, x[0], 0.0, x[1], x[2], x[3], x[4], x[5], x[6]])
-    else:
-        x9 = x
-    evaluate_kernel(x9, oc, transient, n1, n2, data, out)
+    _evaluate_system(x, system, oc, n1, n2, data, out)
     return x, J, has_J, ok, res, n_eval
 
 
 def solve_system(gg, system, x0, J0, oc, n1=0.0, n2=0.0, wf=0.0, max_step=None, lower=None,
                  upper=None):
-    """Run newton_kernel on gg's system from x0 (and J0, None for none); returns (x, J or None,
-    converged, max-norm residual, n_evaluations), as :func:`newton`."""
-    has_J = J0 is not None
-    n = len(x0)
-    x, J, has_J, ok, res, n_eval = newton_kernel(
-        system, np.array(x0, dtype=float), J0 if has_J else np.zeros((n, n)), has_J,
-        np.array(oc, dtype=float), float(n1), float(n2), float(wf), gg.kernel_data, TOLERANCE, 40,
-        max_step, lower, upper)
-    return x, (J if has_J else None), bool(ok), float(res), int(n_eval)
+    """Newton on gg's system from x0 (and J0, None for none); returns (x, J or None,
+    converged, max-norm residual, n_evaluations), as :func:`newton` (the first five results
+    of :func:`solve_system_with_stations`)."""
+    return solve_system_with_stations(gg, system, x0, J0, oc, n1, n2, wf, max_step, lower,
+                                      upper)[:5]
 
 
 def residuals_and_stations(full):
