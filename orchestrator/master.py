@@ -68,9 +68,7 @@ from __future__ import annotations
 
 import logging
 import math
-import shutil
 import sys
-import tempfile
 import time as _time
 from collections.abc import Callable
 from pathlib import Path
@@ -86,7 +84,7 @@ from .fmu_instance import StepFailure, end_instances, extracted_guid
 from .fmu_instance import callbacks as _callbacks
 from .recorder import Recorder, RunResult, recorded_names, run_metadata, write_or_fall_back, write_results
 from .resultdir import OUTPUT_PATH_SUFFIXES, ResultDirLock, prepare_result_dir, safe_result_path
-from .signals import StopRequests
+from .signals import StopRequests, temporary_folder
 from .stepping import gauss_seidel_order, initialise, schedule, step_loop
 from .system import System
 
@@ -250,30 +248,29 @@ def _run(system: System, result_dir: Path | None, plan: dict, n_steps: int, prog
         _logger.info(line)
     rec = Recorder(recorded_names(system), t0, float(s.step), n_steps)
     run = {"status": "done", "message": "", "failed_stage": "stepping", "loop_time": None}
-    tmp_root = Path(tempfile.mkdtemp(prefix="enoise-run-"))
     instances: dict[str, _Instance] = {}
     terminate_problems: list[str] = []
-    try:
+    with temporary_folder("enoise-run-") as tmp_root:
         try:
-            _load(system, plan, tmp_root, instances, stop_requests)
-            for inst in instances.values():
-                inst.resolve(rec.names, rec.index, system.connections)
-            initialise(instances, order, system, rec, stop_requests)
-            run["message"], run["loop_time"] = step_loop(instances, order, system, rec, n_steps,
-                                                         stop_requests, progress, step_callback)
-        except StepFailure as exc:
-            run.update(status="failed", message=exc.message, failed_stage=exc.stage)
-        except KeyboardInterrupt:
-            run.update(status="interrupted", message=_interrupted(stop_requests, rec, t0))
-        except Exception as exc:  # an injected callback or fmpy raised: the run failed, keep results
-            run.update(status="failed",
-                       message=f"run failed after t = {rec.last_time(t0):.10g} s: {type(exc).__name__}: {exc}")
+            try:
+                _load(system, plan, tmp_root, instances, stop_requests)
+                for inst in instances.values():
+                    inst.resolve(rec.names, rec.index, system.connections)
+                initialise(instances, order, system, rec, stop_requests)
+                run["message"], run["loop_time"] = step_loop(instances, order, system, rec, n_steps,
+                                                             stop_requests, progress, step_callback)
+            except StepFailure as exc:
+                run.update(status="failed", message=exc.message, failed_stage=exc.stage)
+            except KeyboardInterrupt:
+                run.update(status="interrupted", message=_interrupted(stop_requests, rec, t0))
+            except Exception as exc:  # an injected callback or fmpy raised: the run failed, keep results
+                run.update(status="failed",
+                           message=f"run failed after t = {rec.last_time(t0):.10g} s: {type(exc).__name__}: {exc}")
+            finally:
+                terminate_problems = end_instances(instances.values(), log)
         finally:
-            terminate_problems = end_instances(instances.values(), log)
-    finally:
-        # pythonfmu prepends each instance's resources folder to sys.path; drop those entries
-        sys.path[:] = [p for p in sys.path if not str(p).startswith(str(tmp_root))]
-        shutil.rmtree(tmp_root, ignore_errors=True)
+            # pythonfmu prepends each instance's resources folder to sys.path; drop those entries
+            sys.path[:] = [p for p in sys.path if not str(p).startswith(str(tmp_root))]
     if terminate_problems:
         log.extend(terminate_problems)
         if run["status"] == "done":
