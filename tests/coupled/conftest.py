@@ -106,39 +106,62 @@ TAKEOFF_CASES = {
     "table": {**SHORT, "flight.thrust_source": "table"},
     "jacobi": {**SHORT, "settings.scheme": "jacobi"},
     "kcas350": {**SHORT, "flight.V_cas_climb": 350.0 * KT},
-    "complete": {"noise.grid_spacing": 500.0},
-    "complete_jet_only": {"noise.grid_spacing": 500.0, "noise.sources": "jet_mixing"},
 }
 
 
-#: The study's take-off cases, each flown until its footprint is complete (the shipped
-#: scenario's end), on coarse grids (tests/coupled/test_study_takeoff.py).
+#: The study's take-off cases of the default suite, each flown until its footprint is
+#: complete (the shipped scenario's end), on coarse grids (tests/coupled/test_study_takeoff.py,
+#: test_noise_sources_coupled.py).
 STUDY_CASES = {
     "retrim": {"noise.grid_spacing": 250.0},
-    "capture": {"noise.grid_spacing": 250.0, "flight.level_off": "capture"},
+    "jet_only": {"noise.grid_spacing": 250.0, "noise.sources": "jet_mixing"},
     "one_way": {"noise.grid_spacing": 250.0},
     "cutback040": {"noise.grid_spacing": 250.0, "flight.throttle_climb": 0.40},
+    "steady_engine": {**SHORT, "engine.transient": False, "flight.level_duration": 60.0},
+}
+#: The study's cases of the slow tier (``pytest -m slow``): the level-off and climb-speed
+#: variants, whose trends the slow studies of tests/coupled/test_studies_slow.py also cover.
+SLOW_STUDY_CASES = {
+    "capture": {"noise.grid_spacing": 250.0, "flight.level_off": "capture"},
     "kcas300": {"noise.grid_spacing": 500.0, "flight.V_cas_climb": 300.0 * KT},
     "kcas300_headwind": {"noise.grid_spacing": 500.0, "flight.V_cas_climb": 300.0 * KT,
                          "flight.wind_10m": 15.0},
-    "steady_engine": {**SHORT, "engine.transient": False, "flight.level_duration": 60.0},
 }
-STUDY_FILES = {k: ("takeoff_one_way.toml" if k == "one_way" else "takeoff.toml") for k in STUDY_CASES}
+
+
+def _scenario_file(label: str) -> str:
+    return "takeoff_one_way.toml" if label == "one_way" else "takeoff.toml"
 
 
 @pytest.fixture(scope="session")
-def study_runs(built_fmu):
-    """The STUDY_CASES, two worker processes at a time, once per session."""
-    base = Path(tempfile.mkdtemp(prefix="enoise-study-"))
-    yield run_scenario_cases(built_fmu, STUDY_FILES, STUDY_CASES, base, timeout=1800.0)
+def coupled_runs(built_fmu):
+    """The STUDY_CASES and TAKEOFF_CASES in one pool of two worker processes (the long
+    complete-footprint runs first), once per session."""
+    cases = {**STUDY_CASES, **TAKEOFF_CASES}
+    base = Path(tempfile.mkdtemp(prefix="enoise-coupled-"))
+    yield run_scenario_cases(built_fmu, {k: _scenario_file(k) for k in cases}, cases, base,
+                             timeout=1800.0)
     shutil.rmtree(base, ignore_errors=True)
 
 
 @pytest.fixture(scope="session")
-def takeoff_runs(built_fmu):
-    """The TAKEOFF_CASES, two worker processes at a time, once per session."""
-    base = Path(tempfile.mkdtemp(prefix="enoise-takeoff-"))
-    yield run_scenario_cases(built_fmu, "takeoff.toml", TAKEOFF_CASES, base)
+def study_runs(coupled_runs):
+    """The STUDY_CASES (label -> CoupledRun)."""
+    return {k: coupled_runs[k] for k in STUDY_CASES}
+
+
+@pytest.fixture(scope="session")
+def takeoff_runs(coupled_runs):
+    """The TAKEOFF_CASES (label -> CoupledRun)."""
+    return {k: coupled_runs[k] for k in TAKEOFF_CASES}
+
+
+@pytest.fixture(scope="session")
+def slow_study_runs(built_fmu):
+    """The SLOW_STUDY_CASES, two worker processes at a time, once per session."""
+    base = Path(tempfile.mkdtemp(prefix="enoise-study-slow-"))
+    yield run_scenario_cases(built_fmu, {k: _scenario_file(k) for k in SLOW_STUDY_CASES},
+                             SLOW_STUDY_CASES, base, timeout=1800.0)
     shutil.rmtree(base, ignore_errors=True)
 
 

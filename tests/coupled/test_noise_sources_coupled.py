@@ -1,5 +1,6 @@
-"""The noise sources in the coupled 250 KCAS take-off (scenarios/takeoff.toml, 500 m grid,
-run until the footprint is complete): all five sources (the default) against jet mixing only.
+"""The noise sources in the coupled 250 KCAS take-off (scenarios/takeoff.toml, 250 m grid,
+run until the footprint is complete; tests/coupled/conftest.py STUDY_CASES "retrim" and
+"jet_only"): all five sources (the default) against jet mixing only.
 
 References (independent of the source methods themselves):
 - the flight and engine do not depend on the noise FMU, so the jet-mixing part of the
@@ -29,8 +30,8 @@ from enoise.noise.sources import SOURCE_NAMES
 
 
 @pytest.fixture(scope="module")
-def pair(takeoff_runs):
-    all_, jet = takeoff_runs["complete"], takeoff_runs["complete_jet_only"]
+def pair(study_runs):
+    all_, jet = study_runs["retrim"], study_runs["jet_only"]
     for run in (all_, jet):
         assert run.result.status == "done", run.result.message
     return all_.noise, jet.noise

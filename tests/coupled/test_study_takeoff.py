@@ -2,8 +2,9 @@
 section 3), each case flown with the three real FMUs until its footprint is complete.
 
 Cases (tests/coupled/conftest.py STUDY_CASES): the default 250 KCAS take-off with the study's
-re-trim at 1500 m and with the smooth capture option, the study's one-way coupling, the
-second-climb cut-back to throttle 0.40, and 300 KCAS without and with the 15 m/s headwind.
+re-trim at 1500 m, the study's one-way coupling and the second-climb cut-back to throttle
+0.40; in the slow tier (``pytest -m slow``, SLOW_STUDY_CASES) also the smooth capture option
+and 300 KCAS without and with the 15 m/s headwind.
 Each test names the finding (section, figure) it checks and its tolerance, prints our figures,
 and says where ours differ from the study's numbers.
 """
@@ -24,6 +25,14 @@ def runs(study_runs):
     for label, run in study_runs.items():
         assert run.result.status == "done", (label, run.result.message)
     return study_runs
+
+
+@pytest.fixture(scope="module")
+def slow_runs(runs, slow_study_runs):
+    """The default and the slow tier's study cases together."""
+    for label, run in slow_study_runs.items():
+        assert run.result.status == "done", (label, run.result.message)
+    return {**runs, **slow_study_runs}
 
 
 def level_start(run) -> int:
@@ -87,11 +96,12 @@ def test_level_segment_holds_altitude_and_speed_with_the_F100(runs):
         assert np.max(np.abs(dev)) < 1.0
 
 
-def test_retrim_against_capture_sel80_area(runs):
+@pytest.mark.slow
+def test_retrim_against_capture_sel80_area(slow_runs):
     """Section 3.1 step 7 against the smooth capture option: the capture starts its level-off
     (and throttle reduction) below the final altitude, km before the re-trim at 1500 m, so it
     has the smaller SEL 80 dB(A) contour; the difference is printed."""
-    r, c = runs["retrim"], runs["capture"]
+    r, c = slow_runs["retrim"], slow_runs["capture"]
     x_r, x_c = r["flight.x"][first(r, 7)], c["flight.x"][first(c, 6)]
     a_r, a_c = area(r, "SEL", 80.0), area(c, "SEL", 80.0)
     print(f"re-trim at x = {x_r / 1e3:.2f} km, capture from x = {x_c / 1e3:.2f} km "
@@ -133,10 +143,12 @@ def test_second_climb_alpha_near_4_deg_at_250_kcas(runs):
     assert 3.5 < alpha < 5.0
 
 
-def test_higher_climb_kcas_starts_the_second_climb_later(runs, takeoff_runs):
+@pytest.mark.slow
+def test_higher_climb_kcas_starts_the_second_climb_later(slow_runs, takeoff_runs):
     """Section 3.2, figure 13: with a higher KCAS the (steeper at low KCAS) second climb
     starts later: x of the CAS capture at 250 < 300 < 350 KCAS."""
-    x = {k: runs[c]["flight.x"][first(runs[c], 5)] for k, c in ((250, "retrim"), (300, "kcas300"))}
+    x = {k: slow_runs[c]["flight.x"][first(slow_runs[c], 5)]
+         for k, c in ((250, "retrim"), (300, "kcas300"))}
     x[350] = takeoff_runs["kcas350"]["flight.x"][first(takeoff_runs["kcas350"], 5)]
     print("second climb starts at " + ", ".join(f"{k} KCAS x = {v:.0f} m" for k, v in x.items()))
     assert x[250] < x[300] < x[350]
@@ -217,12 +229,13 @@ def test_cut_back_gives_a_step_in_la_max_and_a_smaller_high_level_contour(runs):
         assert b < a
 
 
-def test_headwind_gives_a_shorter_contour(runs):
+@pytest.mark.slow
+def test_headwind_gives_a_shorter_contour(slow_runs):
     """Section 3.2, figures 23-24: with a 15 m/s headwind (power law, exponent 0.14) the
     300 KCAS take-off reaches the final altitude, and its thrust cut-back, at a lower x, so
     the LA,max contours are shorter: x at 1500 m and the length of the LA,max 75 dB(A)
     contour both smaller with the headwind."""
-    calm, wind = runs["kcas300"], runs["kcas300_headwind"]
+    calm, wind = slow_runs["kcas300"], slow_runs["kcas300_headwind"]
     x_c, x_w = (r["flight.x"][first(r, 7)] for r in (calm, wind))
     g_c = contour_geometry(calm.noise["x"], calm.noise["y"], calm.noise["LA_max"], 75.0)
     g_w = contour_geometry(wind.noise["x"], wind.noise["y"], wind.noise["LA_max"], 75.0)
