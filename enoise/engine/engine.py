@@ -177,7 +177,10 @@ class F100Engine:
                   ab_fraction=ab_frac, **ex)
         return st
 
-    def _steady_branch(self, branch, throttle, mach, p_amb, T_amb):
+    def _steady_branch(self, branch, throttle, mach, p_amb, T_amb, finish=True):
+        """(stations, residual, operating condition) of the branch's steady match at throttle
+        (stations None when it did not converge); with ``finish`` False the gas generator's
+        stations only, without the afterburner, nozzle and thrust of :meth:`_finish`."""
         Tt2, Pt2, V0, bleed, pext = branch.boundary(mach, p_amb, T_amb)
         nc1, a8, ab = self._demand(throttle, Tt2, mach, self._altitude)
         oc = self._condition(Tt2, Pt2, p_amb, nc1, a8, bleed, pext)
@@ -185,6 +188,8 @@ class F100Engine:
         branch.solver_oc = oc
         if not ok:
             return None, res, oc
+        if not finish:
+            return branch.solver.last_stations, res, oc
         return self._finish(branch, x, oc, V0, ab, branch.solver.last_stations), res, oc
 
     def _output(self, st_i, Fn_u, throttle, res, converged=True, message=""):
@@ -380,8 +385,8 @@ class F100Engine:
         if st_u is None:
             return self._failed(throttle, res_u, f"uninstalled engine match did not converge "
                                 f"(residual {res_u:.3e}) at throttle {throttle}, Mach {mach}")
-        # controller targets: the steady point of the demanded throttle
-        st_target, res, _ = self._steady_branch(br, throttle, mach, p_amb, T_amb)
+        # controller targets: the gas generator's steady point at the demanded throttle
+        st_target, res, _ = self._steady_branch(br, throttle, mach, p_amb, T_amb, finish=False)
         if st_target is None:
             return self._failed(throttle, res, f"steady target did not converge ({res:.3e})")
         n_sub = max(1, int(math.ceil(dt / self.transient_params.max_substep - 1e-9)))

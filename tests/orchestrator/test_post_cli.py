@@ -121,11 +121,15 @@ def test_compare_bad_level_and_single_case(tmp_path):
 
 
 def test_run_writes_the_report(built_fmu, tmp_path):
-    """`enoise run` of the shipped take-off on a 500 m grid with a [site]: exit 0, the printed
-    summary, summary.json with the seven take-off events in procedure order (increasing t),
-    lift-off between 15 and 30 s, the level-off above 1000 m; contours.geojson and the maps."""
+    """`enoise run` of the shipped take-off on a 500 m grid with a [site], to 10 s after the
+    level-off (its footprint-complete end is run by tests/coupled/test_study_takeoff.py):
+    exit 0, the printed summary, summary.json with the seven take-off events in procedure
+    order (increasing t), lift-off between 15 and 30 s, the level-off above 1000 m;
+    contours.geojson and the maps."""
     text = (ROOT / "scenarios" / "takeoff.toml").read_text()
     text = text.replace("grid_spacing = 100.0", "grid_spacing = 500.0")
+    assert "level_duration = 3600.0" in text
+    text = text.replace("level_duration = 3600.0", "level_duration = 10.0")
     text = "\n".join(line for line in text.splitlines() if not line.startswith("result_dir"))
     assert "[site]" in text  # the shipped take-off places its runway frame on the earth
     (tmp_path / "takeoff.toml").write_text(text)
