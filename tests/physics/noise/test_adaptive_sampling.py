@@ -37,6 +37,10 @@ GUARD_AREA = 0.01
 GUARD_LEVEL = 60.0
 CONTOUR_LEVELS = (65.0, 70.0, 75.0, 80.0, 85.0, 90.0)
 OBSERVERS = Observers(x=(6500.0, 2500.0, 0.0, 10000.0), y=(0.0, 450.0, 450.0, 0.0))
+#: The coarsest tables NoiseParameters accepts (emission angle every 2 deg, 64 distance nodes):
+#: the structural tests below check properties that hold at any table resolution, at a
+#: fraction of the default tables' cost; the accuracy guard runs the defaults.
+COARSE_TABLES = {"n_theta": 91, "n_distance": 64}
 
 
 def _flat_spectrum(level_db_at_1m):
@@ -136,13 +140,14 @@ def test_tile_summary_bounds_every_receiver_of_the_tile():
     remaining distance, largest 1/angle step at its reference step, grown to the present
     step) is at least the bound of each of its receivers, to 1e-12: a skipped tile holds no
     receiver the per-receiver test would evaluate.  Reference: the additive form of the sweep
-    bound (ln(r / (r - x)) increasing and convex in x, decreasing in r)."""
+    bound (ln(r / (r - x)) increasing and convex in x, decreasing in r).  COARSE_TABLES: the
+    bound's form does not depend on the tables' resolution."""
     from enoise.noise.compiled import TILE
     from enoise.noise.kernel import R_MIN
     from . import takeoff_track
 
     grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 500.0, height=1.2)
-    m = NoiseModel(NoiseParameters(grid=grid, observers=OBSERVERS))
+    m = NoiseModel(NoiseParameters(grid=grid, observers=OBSERVERS, **COARSE_TABLES))
     track = takeoff_track.load_track()
     t = track["time"]
     checked = 0
@@ -382,7 +387,7 @@ def test_tables_built_on_the_table_thread_equal_the_tables_built_in_place():
     runs (NoiseModel, "Concurrency"): the take-off's first 100 s (ground roll, climb, re-trim,
     level segment) replayed with every table built in place on the calling thread instead
     gives every result array equal to the bit.  Reference: the in-place build; tolerance:
-    none."""
+    none.  COARSE_TABLES: where a table is built does not depend on its resolution."""
     from enoise.noise import model as noise_model
 
     grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 400.0, height=1.2)
@@ -397,7 +402,8 @@ def test_tables_built_on_the_table_thread_equal_the_tables_built_in_place():
             return noise_model._Built(value=fn(*args, **kwargs))
         noise_model.NoiseModel._build = counted
         try:
-            results[where] = replay(NoiseParameters(grid=grid), every=2, t_end=100.0).result()
+            results[where] = replay(NoiseParameters(grid=grid, **COARSE_TABLES), every=2,
+                                    t_end=100.0).result()
         finally:
             noise_model.NoiseModel._build = build
     assert built["thread"] == built["in place"] > 100   # the climb builds new tables
@@ -425,11 +431,12 @@ def test_merged_emission_steps_keep_the_stated_bound():
     only in the final (level) segment, each within V dt / (r - V dt) <= emission_step_angle at
     its end, at most EMISSION_STEP_MAX; the steps cover every communication step (their
     lengths sum to the time run); the level segment at 1500 m steps every 0.2-0.3 s; with
-    emission_step_angle = 0 every communication step is an emission step."""
+    emission_step_angle = 0 every communication step is an emission step.  COARSE_TABLES: the
+    merge depends on the geometry and the source inputs, not on the tables."""
     from enoise.noise.model import EMISSION_STEP_MAX
 
     grid = ReceiverGrid(-2000.0, 30000.0, -8000.0, 8000.0, 800.0, height=1.2)
-    params = NoiseParameters(grid=grid, observers=OBSERVERS)
+    params = NoiseParameters(grid=grid, observers=OBSERVERS, **COARSE_TABLES)
     model = replay(params, every=2, t_end=130.0, stop_on_complete=False)
     t_steps = model.result()["t_emission"]
     track = load_track()
@@ -450,8 +457,8 @@ def test_merged_emission_steps_keep_the_stated_bound():
         assert speed * dt / r <= params.emission_step_angle * 1.02 + 1e-12, t_end
     level = (t_steps[1:] > 80.0)
     assert 0.2 - 1e-6 <= np.median(lengths[level]) <= 0.3 + 1e-6
-    every = replay(NoiseParameters(grid=grid, observers=OBSERVERS, emission_step_angle=0.0),
-                   every=2, t_end=100.0, stop_on_complete=False)
+    every = replay(NoiseParameters(grid=grid, observers=OBSERVERS, emission_step_angle=0.0,
+                                   **COARSE_TABLES), every=2, t_end=100.0, stop_on_complete=False)
     assert every.steps == every.communication_steps == int(np.sum(t_track[calls] <= 100.0 + 1e-9))
 
 
