@@ -80,16 +80,19 @@ def temporary_folder(prefix: str, dir: Path | None = None):
     back (:func:`held_stop_signals`) until the folder is made or gone, then raised as usual."""
     with held_stop_signals():
         path = Path(tempfile.mkdtemp(prefix=prefix, dir=dir))
+
+    def remove():
+        with held_stop_signals():
+            shutil.rmtree(path, ignore_errors=True)
+
     try:
         yield path
     finally:
         try:
-            with held_stop_signals():
-                shutil.rmtree(path, ignore_errors=True)
+            remove()
         except KeyboardInterrupt:  # raised just before the signals were held: remove, then raise
             if path.exists():
-                with held_stop_signals():
-                    shutil.rmtree(path, ignore_errors=True)
+                remove()
             raise
 
 

@@ -548,9 +548,9 @@ FIGURES = (
     ("noise sources", sources_figures),
 )
 #: Figures drawn by a second process while this one draws the others and writes the rest of
-#: the report (see :class:`FigureWorker`): the per-observer figures and the SEL map, about
-#: half of the drawing time of the default take-off at 50 m (2.9 s against 3.4 s with the
-#: source figures alone, report wall time, median of 3).
+#: the report (see :class:`FigureWorker`): the per-observer figures, the receiver-line
+#: figures and the SEL map, about half of the drawing time of the default take-off at 50 m
+#: (2.9 s against 3.4 s with the source figures alone, report wall time, median of 3).
 WORKER_FIGURES = ("noise sources", "observers", "receiver lines", "SEL map")
 
 
