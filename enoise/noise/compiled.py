@@ -596,6 +596,8 @@ def _weideman_coefficients(n: int):
 _WEIDEMAN_A, _WEIDEMAN_L = _weideman_coefficients(FADDEEVA_TERMS)
 #: (2n - 1)!! / 2^n for n = 13 .. 0 (Horner order) of the asymptotic series
 _ASYMPTOTIC_NEAR = np.array([math.prod(range(1, 2 * n, 2)) / 2.0**n for n in range(13, -1, -1)])
+#: the same for n = 13 .. 1 (the series less its leading 1, :func:`boundary_loss_factor`)
+_ASYMPTOTIC_NEAR_TAIL = _ASYMPTOTIC_NEAR[:-1].copy()
 _INV_SQRT_PI = 1.0 / math.sqrt(math.pi)
 
 
@@ -640,6 +642,36 @@ def faddeeva(z):
     return 2.0 * np.exp(-z * z) - v
 
 
+_SQRT_PI = math.sqrt(math.pi)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def boundary_loss_factor(w):
+    """Boundary-loss factor F(w) = 1 + i sqrt(pi) w w(w) [-] of the numerical distance w
+    (Chien & Soroka 1975; enoise.noise.ground_reflection.boundary_loss_factor).
+
+    Upper half-plane from |w| = 8 (:func:`faddeeva`'s asymptotic region): with the
+    asymptotic series of w (Abramowitz & Stegun 7.1.23), i sqrt(pi) w w(w) = -sum_n
+    (2n - 1)!! / (2 w^2)^n, so F = -sum_{n >= 1} (2n - 1)!! / 2^n u^n with u = 1 / w^2, to the
+    same n as :func:`faddeeva` (13 below |w| = 20, 6 from it): the leading 1 cancels exactly
+    instead of in rounding, and 1 / w is formed once (conj(w) / |w|^2) instead of dividing
+    twice.  Elsewhere from :func:`faddeeva`."""
+    z2 = w.real * w.real + w.imag * w.imag
+    if w.imag >= 0.0 and z2 >= FADDEEVA_ASYMPTOTIC_NEAR_Z2:
+        inverse = complex(w.real / z2, -w.imag / z2)
+        u = inverse * inverse
+        if z2 >= FADDEEVA_ASYMPTOTIC_Z2:
+            tail = u * (0.5 + u * (0.75 + u * (1.875 + u * (6.5625 + u * (
+                29.53125 + u * 162.421875)))))
+        else:
+            series = 0.0j
+            for c in _ASYMPTOTIC_NEAR_TAIL:
+                series = series * u + c
+            tail = series * u
+        return -tail
+    return 1.0 + 1j * _SQRT_PI * w * faddeeva(w)
+
+
 #: Points from which :func:`ground_effect_points` runs on numba's threads: fewer (the
 #: observers, at most 8) are summed on the calling thread, which then never starts a parallel
 #: region beside the kernel's (any threading layer; measured on 4 observers in the take-off:
@@ -663,11 +695,13 @@ def _ground_effect_point(i, k_sub, beta_sub, root_k, r1, r2, cos_incidence,
             beta = beta_sub[j, b]
             denominator = cos_theta + beta
             w = denominator * root_k[j, b] * sqrt_r2
-            boundary = 1.0 + 1j * math.sqrt(math.pi) * w * faddeeva(w)   # F(w)
+            boundary = boundary_loss_factor(w)
             if beta == 0.0:
                 rp = 1.0 + 0.0j
-            else:
-                rp = (cos_theta - beta) / denominator
+            else:   # (cos - beta) / (cos + beta), 1 / (cos + beta) = conj / |.|^2
+                size = denominator.real * denominator.real + denominator.imag * denominator.imag
+                rp = (cos_theta - beta) * complex(denominator.real / size,
+                                                  -denominator.imag / size)
             a = (boundary + rp * (1.0 - boundary)) * amplitude           # Q r1 / r2
             phase = k * path_difference
             cross = a * complex(math.cos(phase), math.sin(phase))

@@ -1,7 +1,8 @@
 """The compiled ground effect against its numpy reference and w(z) against SciPy's.
 
 References: scipy.special.wofz (S. G. Johnson's Faddeeva package) for the Faddeeva function,
-tolerance 1e-12 relative; enoise.noise.ground_reflection.ground_effect_factor (the numpy
+tolerance 1e-12 relative; for the boundary-loss factor F(w) also the continued fraction of w
+(Abramowitz & Stegun 7.1.4), tolerance 1e-12 relative; enoise.noise.ground_reflection.ground_effect_factor (the numpy
 implementation of the same formulas, itself checked against the exact reflected field in
 test_ground_reflection.py) for the band-averaged factor, tolerance 1e-11 relative.
 """
@@ -14,7 +15,7 @@ from numba import njit
 from scipy import special
 
 from enoise.noise import bands
-from enoise.noise.compiled import faddeeva
+from enoise.noise.compiled import boundary_loss_factor, faddeeva
 from enoise.noise.delany_bazley import normalized_impedance
 from enoise.noise.geometry import path_geometry
 from enoise.noise.ground_reflection import ground_effect_factor, ground_effect_factor_points
@@ -41,6 +42,45 @@ def test_faddeeva_matches_scipy_over_the_plane():
     reference = special.wofz(z)
     relative = np.abs(_faddeeva_array(z) - reference) / np.abs(reference)
     assert relative.max() < 1e-12, relative.max()
+
+
+@njit
+def _boundary_array(w):
+    out = np.empty_like(w)
+    for i in range(w.size):
+        out[i] = boundary_loss_factor(w[i])
+    return out
+
+
+def _boundary_continued_fraction(w, terms=400):
+    """F(w) for Im w > 0 from the Laplace continued fraction of w(z) (Abramowitz & Stegun
+    7.1.4, coefficients n / 2): with E = w - 1 / (w - (3/2) / (w - ...)),
+    F = 1 + i sqrt(pi) w w(w) = -(1/2 / E) / (w - 1/2 / E), no leading 1 to cancel."""
+    e = np.array(w, dtype=complex)
+    for n in range(terms, 1, -1):
+        e = w - (n / 2.0) / e
+    return -(0.5 / e) / (w - 0.5 / e)
+
+
+def test_boundary_loss_factor_against_references():
+    """F(w) = 1 + i sqrt(pi) w w(w).  Where it sums the asymptotic series (upper half-plane,
+    |w| >= 8, out to |w| = 5000): against the continued fraction above (converged: 100 and
+    400 terms agree to the bit on these points), relative error below 1e-12.  Elsewhere
+    (from faddeeva): against the same formula with scipy.special.wofz, error below
+    1e-12 max(1, |F|) (where |F| < 1 the leading 1 cancels in both, F ~ -1 / (2 w^2))."""
+    rng = np.random.default_rng(11)
+    r = 10.0 ** rng.uniform(-3.0, 3.7, 200_000)
+    angle = rng.uniform(-0.45 * np.pi, 1.45 * np.pi, r.size)
+    w = r * np.exp(1j * angle)
+    w = w[w.imag > -5.0]          # below, exp(-w^2) overflows for large |w| in both
+    w = np.concatenate([w, [8.0 + 1e-12j, 8j, 7.999 + 0.01j, 20.0 + 1e-9j, 20j, 19.999 + 0.3j]])
+    compiled = _boundary_array(w)
+    series = (w.imag > 0.0) & (np.abs(w) >= 8.0)
+    reference = _boundary_continued_fraction(w[series])
+    assert (np.abs(compiled[series] - reference) / np.abs(reference)).max() < 1e-12
+    reference = 1.0 + 1j * np.sqrt(np.pi) * w[~series] * special.wofz(w[~series])
+    scale = np.maximum(np.abs(reference), 1.0)
+    assert (np.abs(compiled[~series] - reference) / scale).max() < 1e-12
 
 
 def _geometry(source_height):
