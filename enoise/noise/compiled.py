@@ -272,21 +272,32 @@ def source_levels(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
 #     int dS / (r_a - S) = ln(r_a / (r_a - dS)) (rad); ln r has changed by at most as much;
 #   - the body axes have turned by at most dB = B_b - B_a (rad, B_i the summed turns), which
 #     changes every emission angle by at most dB;
-#   - the source's A-weighted level at 1 m has changed by at most the summed largest changes
-#     dL = L_b - L_a (in units of level_step).
+#   - the source's A-weighted level at 1 m, at the emission angles the receiver sees until
+#     its next evaluation, has changed by at most dL_k = L_b(n_k) - L_a(n_k) (in units of
+#     level_step): L_i(n) sums over the steps the largest change within a window of nodes
+#     around the emission-angle node n (the angle step and two nodes:
+#     enoise.noise.sampling.StepSweep.step), n_k the node of the receiver's emission angle
+#     at step a.  The largest change over all angles, summed as L_i, bounds every dL_k.
 #
-# The sweep bound  s_k = (ln(r_a / (r_a - dS)) + dB) / angle_step_k + dL  needs no state
-# updated per step: S, B and L are running sums over the steps.  The receiver is evaluated at
-# the step after which one more step like the present one could take s_k above 1; between
-# two evaluations, therefore, its emission angle changes by at most angle_step_k, its distance
-# by at most a factor exp(angle_step_k) and the source level by at most level_step (up to the
-# change of the step's rates over one step).  Receivers are tested in tiles of TILE.  The
-# sweep bound grows additively (the logarithms add exactly): from a step c after a to b,
-#   s_k(b) = s_k(c) + (ln(q_k / (q_k - (S_b - S_c))) + (B_b - B_c)) / angle_step_k + (L_b - L_c)
+# The sweep bound  s_k = (ln(r_a / (r_a - dS)) + dB) / angle_step_k + dL_k  needs no state
+# updated per step: S, B and L are running sums over the steps.  A change confined to some
+# emission angles (a fan tone crossing a band edge near the inlet axis as the shaft speed
+# drifts, about once a second in the take-off's climb) makes only the receivers that see
+# those angles due (measured on the take-off's complete footprint at 50 m: 31.8 M
+# evaluations against 42.5 M with the largest change over all angles for every receiver).
+# The receiver is evaluated at the step after which one more step like the present one could
+# take s_k above 1; between two evaluations, therefore, its emission angle changes by at most
+# angle_step_k, its distance by at most a factor exp(angle_step_k) and the source level by at
+# most level_step (up to the change of the step's rates over one step).  Receivers are tested
+# in tiles of TILE.  The sweep bound grows additively (the logarithms add exactly): from a
+# step c after a to b,
+#   s_k(b) = s_k(c) + (ln(q_k / (q_k - (S_b - S_c))) + (B_b - B_c)) / angle_step_k
+#            + (L_b(n_k) - L_c(n_k))
 # with q_k = r_a - (S_c - S_a) the receiver's remaining distance at c; the increment
 # decreases in q_k.  A tile therefore keeps, from the last step c it was looked at, the
 # largest s_k(c), the smallest q_k and the largest 1/angle_step_k of its receivers; the same
-# sum with these bounds every receiver's bound, and a tile where it stays below 1 (less a
+# sum with these bounds and the largest level change over all angles bounds every
+# receiver's bound, and a tile where it stays below 1 (less a
 # rounding margin) is skipped as a whole: exactly the receivers the per-receiver test finds
 # due are evaluated (measured on the take-off's level segment at 50 m: 2.0 times fewer tiles
 # opened than with the tile's smallest r_a, largest 1/angle_step and oldest a combined).  A
@@ -324,13 +335,25 @@ def _remaining(r_a, a, path_b, path):
 
 
 @njit(cache=True, fastmath=False)
-def _sweep_bound(r_a, remaining, inverse, a, turn_b, level_b, turn, level, r_min):
+def _sweep_bound(r_a, remaining, inverse, a, turn_b, turn, level_change, r_min):
     """The sweep bound s of the section comment for a receiver (or tile) last evaluated at
     step a at distance r_a, ``remaining`` from :func:`_remaining` (2 where it is within
-    r_min: due at once)."""
+    r_min: due at once), ``level_change`` the summed source-level changes since a (its own
+    emission angles' for a receiver, the largest for a tile: :func:`_node_level_change`)."""
     if remaining <= r_min:
         return 2.0
-    return (math.log(r_a / remaining) + (turn_b - turn[a])) * inverse + (level_b - level[a])
+    return (math.log(r_a / remaining) + (turn_b - turn[a])) * inverse + level_change
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _node_level_change(level_nodes, node, a, b):
+    """The summed source-level changes / level_step [-] at the emission-angle node ``node``
+    from step a to step b (0 for a >= b; from the first step for a < 0)."""
+    if a >= b:
+        return 0.0
+    if a < 0:
+        return level_nodes[b, node]
+    return level_nodes[b, node] - level_nodes[a, node]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -343,9 +366,9 @@ def _next_step_sweep(remaining, inverse, v_dt, beta, level_sweep, r_min):
 
 
 @njit(cache=True, fastmath=False)
-def _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_step, step_index,
-                  clock_index, path_b, turn_b, level_b, path, turn, level, r_min, tile_s,
-                  tile_r, tile_inverse, tile_step):
+def _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_step, level_node,
+                  step_index, clock_index, path_b, turn_b, path, turn, level_nodes, r_min,
+                  tile_s, tile_r, tile_inverse, tile_step):
     """The tile's summary at the step ``clock_index`` (section comment): the largest sweep
     bound (no prediction), the smallest remaining distance [m] and the largest inverse step of
     receivers lo..hi-1; ``swept`` and ``remaining`` hold, for the receivers not evaluated at
@@ -364,8 +387,9 @@ def _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_ste
             q_k = r_eval[k]
         elif a == step_index:   # evaluated at the step before the clock (a catch-up)
             q_k = _remaining(r_eval[k], a, path_b, path)
-            s_k = _sweep_bound(r_eval[k], q_k, inverse_step[k], a, turn_b, level_b, turn,
-                               level, r_min)
+            s_k = _sweep_bound(r_eval[k], q_k, inverse_step[k], a, turn_b, turn,
+                               _node_level_change(level_nodes, level_node[k], a, clock_index),
+                               r_min)
         else:
             s_k = swept[k - lo]
             q_k = remaining[k - lo]
@@ -382,9 +406,9 @@ def _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_ste
 def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, silent,
                   n_sources, t, dt, inv_c, floor, total_acc, phase_acc, skipped_phase_acc,
                   source_acc, near, la_out, step_index, clock_index, prefix_dt, prefix_tdt,
-                  step_time, path, turn, level, last_step, last_g, r_eval, inverse_step,
-                  inverse_step_table, tile_s, tile_r, tile_inverse, tile_step, v_dt, beta,
-                  level_sweep, force, catch_up):
+                  step_time, path, turn, level, level_nodes, last_step, last_g, r_eval,
+                  inverse_step, level_node, inverse_step_table, tile_s, tile_r, tile_inverse,
+                  tile_step, v_dt, beta, level_sweep, force, catch_up):
     """One emission step with adaptive receiver sampling (section comment above).
 
     Arguments as :func:`source_step` up to ``la_out`` (``la_out`` is written only for the
@@ -403,8 +427,12 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     step_time : float64
         Emission time of every step so far [s].
     path, turn, level : float64 (>= clock_index + 1,)
-        Running sums of V_i dt_i [m], of the body-axes turns [rad] and of the source-level
-        changes / level_step [-].
+        Running sums of V_i dt_i [m], of the body-axes turns [rad] and of the largest
+        source-level changes / level_step [-] (over the emission angles).
+    level_nodes : float64 (>= clock_index + 1, n_theta)
+        Running sums of the source-level changes / level_step [-] at each emission-angle
+        node of the table, each the largest within the angle window around the node
+        (:meth:`enoise.noise.sampling.StepSweep.step`).
     last_step : int64 (n,)
         Step of each receiver's last evaluation (-1: none yet); updated.
     last_g : float64 (1 + n_sources, n)
@@ -414,6 +442,9 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
     inverse_step : float64 (n,)
         1 / angle_step of each receiver [1/rad], set at its evaluation from
         ``inverse_step_table`` at its emission angle; updated.
+    level_node : int64 (n,)
+        The emission-angle node nearest each receiver's emission angle at its last
+        evaluation, whose ``level_nodes`` its bound takes; updated.
     inverse_step_table : float64 (n_theta,)
         1 / angle_step [1/rad] at the table's emission-angle nodes.
     tile_s, tile_r, tile_inverse, tile_step : float64, float64, float64, int64 (ceil(n / TILE),)
@@ -421,8 +452,9 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
         yet), the largest sweep bound, the smallest remaining distance [m] and the largest
         inverse_step of its receivers (section comment); updated.
     v_dt, beta, level_sweep : float
-        This step's V dt [m], turn of the body axes [rad] and source-level change /
-        level_step [-] (the prediction of the next step).
+        This step's V dt [m], turn of the body axes [rad] and largest source-level change /
+        level_step [-] (the prediction of the next step; a receiver's own from
+        ``level_nodes``).
     force : bool
         Evaluate every receiver not yet evaluated in this step.
     catch_up : bool
@@ -463,7 +495,7 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
             if not force and tile_step[tile] >= 0:
                 q = _remaining(tile_r[tile], tile_step[tile], path_b, path)
                 s_tile = _sweep_bound(tile_r[tile], q, tile_inverse[tile], tile_step[tile],
-                                      turn_b, level_b, turn, level, r_min)
+                                      turn_b, turn, level_b - level[tile_step[tile]], r_min)
                 if predict:
                     s_tile += _next_step_sweep(q, tile_inverse[tile], v_dt, beta,
                                                level_sweep, r_min)
@@ -479,19 +511,23 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 elif force or a < 0:
                     bound[k - lo] = 2.0
                 else:
+                    node = level_node[k]
                     remaining[k - lo] = _remaining(r_eval[k], a, path_b, path)
-                    swept[k - lo] = _sweep_bound(r_eval[k], remaining[k - lo], inverse_step[k],
-                                                 a, turn_b, level_b, turn, level, r_min)
+                    swept[k - lo] = _sweep_bound(
+                        r_eval[k], remaining[k - lo], inverse_step[k], a, turn_b, turn,
+                        _node_level_change(level_nodes, node, a, clock_index), r_min)
                     bound[k - lo] = swept[k - lo]
                     if predict:
-                        bound[k - lo] += _next_step_sweep(remaining[k - lo], inverse_step[k],
-                                                          v_dt, beta, level_sweep, r_min)
+                        bound[k - lo] += _next_step_sweep(
+                            remaining[k - lo], inverse_step[k], v_dt, beta,
+                            _node_level_change(level_nodes, node, clock_index - 1, clock_index),
+                            r_min)
                 due = due or bound[k - lo] > 1.0
             if not due:
                 _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval,
-                              inverse_step, step_index, clock_index, path_b, turn_b, level_b,
-                              path, turn, level, r_min, tile_s, tile_r, tile_inverse,
-                              tile_step)
+                              inverse_step, level_node, step_index, clock_index, path_b,
+                              turn_b, path, turn, level_nodes, r_min, tile_s, tile_r,
+                              tile_inverse, tile_step)
                 continue
             for k in range(lo, hi):   # a due receiver is past TILE_SYNC: one at least
                 if bound[k - lo] <= TILE_SYNC:
@@ -500,7 +536,9 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                 total, r1, doppler, is_near, ft = _receiver(k, rx, ry, geo, table, n_theta,
                                                             n_nodes, term_source, term_node,
                                                             silent, es)
-                inverse_step[k] = inverse_step_table[min(int(ft + 0.5), n_theta - 1)]
+                node = min(int(ft + 0.5), n_theta - 1)
+                inverse_step[k] = inverse_step_table[node]
+                level_node[k] = node
                 if total < floor:
                     total = floor
                 la = 10.0 * math.log10(total)
@@ -543,8 +581,8 @@ def adaptive_step(rx, ry, geo, table, n_theta, n_nodes, term_source, term_node, 
                                         dop_lo)
                 count += 1.0
             _tile_summary(tile, lo, hi, swept, remaining, last_step, r_eval, inverse_step,
-                          step_index, clock_index, path_b, turn_b, level_b, path, turn, level,
-                          r_min, tile_s, tile_r, tile_inverse, tile_step)
+                          level_node, step_index, clock_index, path_b, turn_b, path, turn,
+                          level_nodes, r_min, tile_s, tile_r, tile_inverse, tile_step)
         stats[c, 0] = la_hi
         stats[c, 1] = dop_lo
         stats[c, 2] = count

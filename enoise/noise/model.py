@@ -1229,8 +1229,9 @@ class NoiseModel:
         if not self._schedules:
             n_s = self._source_grid_rows.shape[1]
             self._sweep = StepSweep(p.sampling_angle, p.sampling_level, p.sampling_error)
-            self._schedules = {"grid": ReceiverSchedule(self._grid_x.size, n_s),
-                               "line": ReceiverSchedule(self._line_points[0].size, n_s)}
+            self._schedules = {
+                "grid": ReceiverSchedule(self._grid_x.size, n_s, p.n_theta),
+                "line": ReceiverSchedule(self._line_points[0].size, n_s, p.n_theta)}
         axes = (body_x_axis(source.phi, source.theta, source.psi),
                 body_z_axis(source.phi, source.theta, source.psi))
         speed = float(np.linalg.norm(source.velocity))
@@ -1238,11 +1239,11 @@ class NoiseModel:
                                  float(np.pi / (p.n_theta - 1)), self.propagation.weighting,
                                  smooth_power=terms.smooth_power)
         for sched in self._schedules.values():
-            sched.add_step(float(t), float(dt), *sweep[:3])
+            sched.add_step(float(t), float(dt), *sweep[:3], sweep[4])
         previous = self._previous_phase
         changed = previous is not None and previous != phase
         self._previous_phase = phase
-        return (*sweep, changed, previous if changed else phase)
+        return (*sweep[:4], changed, previous if changed else phase)
 
     def _adaptive_call(self, which, fused, t, dt, phase_acc, la_out, sweep, force,
                        catch_up=False, step_index=None, clock_index=None):
@@ -1270,9 +1271,9 @@ class NoiseModel:
                               clock_index if step_index is None else step_index,
                               clock_index, sched.prefix_dt, sched.prefix_tdt,
                               sched.step_time, sched.path, sched.turn, sched.level,
-                              sched.last_step, sched.last_g, sched.r_eval, sched.inverse_step,
-                              sweep[3], sched.tile_s, sched.tile_r, sched.tile_inverse,
-                              sched.tile_step,
+                              sched.level_nodes, sched.last_step, sched.last_g, sched.r_eval,
+                              sched.inverse_step, sched.level_node, sweep[3], sched.tile_s,
+                              sched.tile_r, sched.tile_inverse, sched.tile_step,
                               sweep[0], sweep[1], sweep[2], bool(force), bool(catch_up))
 
     def finish(self) -> None:

@@ -5,8 +5,9 @@ slowly; evaluating it in every emission step repeats nearly the same number.  Th
 (:mod:`enoise.noise.compiled`, section "adaptive receiver sampling"): between two evaluations
 of a receiver its emission angle changes by at most its angle step [rad], its direct distance
 by at most a factor exp(angle step), the body axes turn by at most the angle step and the
-source's A-weighted level at 1 m by at most ``level_step`` [dB] at any emission angle, summed
-as a sweep that must stay <= 1.  The angle step is the smaller of ``sampling_angle`` and the
+source's A-weighted level at 1 m by at most ``level_step`` [dB] at the emission angles the
+receiver sees (the largest change within a window of angle nodes around its own), summed as
+a sweep that must stay <= 1.  The angle step is the smaller of ``sampling_angle`` and the
 step over which the directivity around the receiver's emission angle, interpolated
 linearly, errs by at most ``sampling_error`` [dB] (:func:`angle_steps`; the directivity
 without the parts whose band levels jump with angle, :meth:`StepSweep.step`).  The steps in
@@ -21,6 +22,8 @@ sweep) and the running sums over the steps that the interpolation weights need;
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -119,11 +122,19 @@ class StepSweep:
 
     def step(self, speed: float, dt: float, axes, power: np.ndarray, dtheta: float,
              weighting_db: np.ndarray, smooth_power: np.ndarray | None = None
-             ) -> tuple[float, float, float, np.ndarray]:
+             ) -> tuple[float, float, float, np.ndarray, np.ndarray]:
         """(V dt [m], beta [rad], dL / level_step [-], 1/angle step at the emission-angle
-        nodes [1/rad]) of this step (compiled.adaptive_step): ``beta`` the turn of the body
-        axes and ``dL`` the largest change of the source level at 1 m over the emission
-        angles since the previous step.
+        nodes [1/rad], dL(theta) / level_step at the nodes [-]) of this step
+        (compiled.adaptive_step): ``beta`` the turn of the body axes, ``dL`` the largest
+        change of the source level at 1 m over the emission angles since the previous step
+        and dL(theta) the largest within :meth:`node_window` nodes of each node.
+
+        dL(theta) bounds the level change a receiver sees whose emission angle at its last
+        evaluation was at that node: between evaluations its emission angle moves by at most
+        its angle step (<= ``angle_step``), and the level at an angle between two nodes is
+        interpolated between theirs (a convex combination of the nodes' changes).  A change
+        confined to a few angles (a fan tone crossing a band edge near the inlet axis as the
+        shaft speed changes) then re-evaluates only the receivers that see those angles.
 
         The angle steps follow the curvature of the level of ``smooth_power`` (default
         ``power``): the terms without their parts whose band levels jump with emission angle
@@ -146,11 +157,24 @@ class StepSweep:
         else:
             level = self._level
         beta = axes_turn(self._axes, axes) if self._axes is not None else 0.0
-        d_level = (float(np.max(np.abs(level - self._level)))
-                   if self._level is not None and self._level.shape == level.shape else 0.0)
+        if self._level is not None and self._level.shape == level.shape:
+            change = np.abs(level - self._level)
+        else:
+            change = np.zeros(level.shape)
+        window = self.node_window(dtheta)
+        padded = np.pad(change, window, mode="edge")
+        node_change = np.lib.stride_tricks.sliding_window_view(padded, 2 * window + 1).max(axis=1)
         self._axes = tuple(np.array(a, dtype=float) for a in axes)
         self._level, self._power = level, power
-        return speed * dt, beta, d_level / self.level_step, self._inverse
+        return (speed * dt, beta, float(np.max(change, initial=0.0)) / self.level_step,
+                self._inverse, node_change / self.level_step)
+
+    def node_window(self, dtheta: float) -> int:
+        """Nodes each side of a node over which dL(theta) takes the largest change
+        (:meth:`step`): the largest angle step, one node for the interpolation between two
+        nodes and one for rounding a receiver's angle to its nearest node and for the
+        prediction's one step of slack."""
+        return int(math.ceil(self.angle_step / dtheta - 1e-9)) + 2
 
 
 class ReceiverSchedule:
@@ -163,17 +187,20 @@ class ReceiverSchedule:
         Receivers.
     n_sources : int
         Sources whose energies are interpolated beside the total.
+    n_theta : int
+        Emission-angle nodes of the tables (the nodes of the source-level changes).
     """
 
     _RUNNING = ("step_time", "prefix_dt", "prefix_tdt", "path", "turn", "level")
 
-    def __init__(self, n: int, n_sources: int):
+    def __init__(self, n: int, n_sources: int, n_theta: int):
         from .compiled import TILE
 
         self.last_step = np.full(n, -1, dtype=np.int64)
         self.last_g = np.zeros((n, 1 + n_sources)).T   # receiver-major, as the accumulators
         self.r_eval = np.zeros(n)
         self.inverse_step = np.zeros(n)
+        self.level_node = np.zeros(n, dtype=np.int64)
         n_tiles = (n + TILE - 1) // TILE
         self.tile_s = np.zeros(n_tiles)
         self.tile_r = np.zeros(n_tiles)
@@ -182,21 +209,25 @@ class ReceiverSchedule:
         self._capacity = 1024
         for name in self._RUNNING:
             setattr(self, name, np.zeros(self._capacity))
+        self.level_nodes = np.zeros((self._capacity, n_theta))
         self.steps = 0
 
-    def add_step(self, t: float, dt: float, v_dt: float, beta: float, level_sweep: float) -> int:
-        """Record emission step (t, dt) [s] with its path V dt [m], body-axes turn [rad] and
-        source-level change / level_step [-]; returns its index."""
+    def add_step(self, t: float, dt: float, v_dt: float, beta: float, level_sweep: float,
+                 node_sweep: np.ndarray) -> int:
+        """Record emission step (t, dt) [s] with its path V dt [m], body-axes turn [rad],
+        largest source-level change / level_step [-] and the changes at the emission-angle
+        nodes (StepSweep.step); returns its index."""
         b = self.steps
         if b == self._capacity:
             self._capacity *= 2
-            for name in self._RUNNING:
+            for name in self._RUNNING + ("level_nodes",):
                 old = getattr(self, name)
-                new = np.zeros(self._capacity)
+                new = np.zeros((self._capacity,) + old.shape[1:])
                 new[:b] = old[:b]
                 setattr(self, name, new)
         for name, value in (("step_time", None), ("prefix_dt", dt), ("prefix_tdt", t * dt),
-                            ("path", v_dt), ("turn", beta), ("level", level_sweep)):
+                            ("path", v_dt), ("turn", beta), ("level", level_sweep),
+                            ("level_nodes", node_sweep)):
             a = getattr(self, name)
             a[b] = t if value is None else (a[b - 1] if b else 0.0) + value
         self.steps = b + 1

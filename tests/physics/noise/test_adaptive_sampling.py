@@ -128,9 +128,10 @@ def _receiver_bounds(sched, clock: int, r_min: float) -> np.ndarray:
     "Adaptive receiver sampling" of enoise.noise.compiled), from the schedule's state."""
     a = sched.last_step
     remaining = sched.r_eval - (sched.path[clock] - sched.path[a])
+    level = sched.level_nodes[clock, sched.level_node] - sched.level_nodes[a, sched.level_node]
     with np.errstate(divide="ignore", invalid="ignore"):
         s = ((np.log(sched.r_eval / remaining) + sched.turn[clock] - sched.turn[a])
-             * sched.inverse_step + sched.level[clock] - sched.level[a])
+             * sched.inverse_step + np.where(a < clock, level, 0.0))
     return np.where(remaining > r_min, s, 2.0)
 
 
@@ -201,7 +202,9 @@ def test_angle_steps_follow_the_smooth_part_and_the_level_change_every_part():
     jump at 90 deg (a tone changing band), flat in band: with the parabola alone as
     ``smooth_power`` the steps are the parabola's, sqrt(8 e / (2 a)) (exact, as
     test_angle_steps_of_a_parabolic_peak), not the jump's tenths of a degree; the level change
-    dL comes from the full power (the jump moved to 100 deg: 1 dB, exact)."""
+    dL comes from the full power (the jump moved to 100 deg: 1 dB, exact), and dL(theta) is
+    that 1 dB at the nodes within the window (the angle step 2 deg plus two nodes) of the
+    nodes that changed (90.5-100 deg), 0 elsewhere."""
     from enoise.noise.bands import third_octave_bands
     from enoise.noise.iec61672_1 import a_weighting
     from enoise.noise.sampling import StepSweep
@@ -219,19 +222,27 @@ def test_angle_steps_follow_the_smooth_part_and_the_level_change_every_part():
     axes = (np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]))
     sweep = StepSweep(np.radians(2.0), 0.5, e)
     first = power(smooth_db + np.where(theta > np.radians(90.0), 1.0, 0.0))
-    _, _, level_change, inverse = sweep.step(100.0, 0.1, axes, first, d, weighting,
-                                             smooth_power=power(smooth_db))
+    _, _, level_change, inverse, node_change = sweep.step(100.0, 0.1, axes, first, d,
+                                                          weighting,
+                                                          smooth_power=power(smooth_db))
     assert level_change == 0.0
+    assert not np.any(node_change)
     near_peak = np.abs(theta - 2.0) < np.radians(20.0)
     np.testing.assert_allclose(1.0 / inverse[near_peak], np.sqrt(8.0 * e / (2.0 * a)),
                                rtol=1e-9)
     jumpy = StepSweep(np.radians(2.0), 0.5, e)
-    _, _, _, inverse_jump = jumpy.step(100.0, 0.1, axes, first, d, weighting)
+    _, _, _, inverse_jump, _ = jumpy.step(100.0, 0.1, axes, first, d, weighting)
     assert np.degrees(1.0 / inverse_jump.max()) < 0.5   # the jump's "curvature"
     second = power(smooth_db + np.where(theta > np.radians(100.0), 1.0, 0.0))
-    _, _, level_change, _ = sweep.step(100.0, 0.1, axes, second, d, weighting,
-                                       smooth_power=power(smooth_db))
+    _, _, level_change, _, node_change = sweep.step(100.0, 0.1, axes, second, d, weighting,
+                                                    smooth_power=power(smooth_db))
     assert level_change == pytest.approx(1.0 / 0.5, rel=1e-9)
+    window = sweep.node_window(d)
+    assert window == 6
+    changed = np.arange(181, 201)   # 90.5 .. 100 deg
+    expected = np.zeros(theta.size)
+    expected[changed[0] - window:changed[-1] + window + 1] = 1.0 / 0.5
+    np.testing.assert_allclose(node_change, expected, rtol=1e-9, atol=1e-12)
 
 
 def test_source_table_keeps_the_smooth_part_of_a_spectrum():
@@ -250,6 +261,45 @@ def test_source_table_keeps_the_smooth_part_of_a_spectrum():
     np.testing.assert_array_equal(table.smooth_power[1], table.power[1])
     assert table.power[0].max() == 2.0
     assert tabulate_source_terms([(0, None, flat)], 1, 24, 91).smooth_power is None
+
+
+def test_a_level_change_at_some_angles_evaluates_only_the_receivers_that_see_them():
+    """A still source (300 m up, inlet axis +x) whose level rises by 1.5 dB between 100 and
+    120 deg of emission angle in its second step (sampling_level 1 dB): the receivers whose
+    emission angle lies within the node window (sampling_angle plus two nodes) of that range
+    are evaluated again, every other receiver is not (its bound stays 0: nothing moved, the
+    level at its angles is unchanged), and the exposure of every receiver agrees with
+    every-step sampling to 1e-6 relative (the kernel's float32 tables).  Reference: the
+    stated bound, section "Adaptive receiver sampling" of enoise.noise.compiled."""
+    from enoise.noise.geometry import emission_angle
+
+    def spectrum(step):
+        def fn(theta):
+            theta = np.asarray(theta, dtype=float)
+            raised = (theta >= np.radians(100.0)) & (theta <= np.radians(120.0)) & (step > 1)
+            return np.where(raised, 10.0 ** 0.15, 1.0)[:, None] * np.full((1, 24), 4e-10 * 1e10)
+        return fn
+
+    runs = {}
+    for sampling in ("adaptive", "every_step"):
+        m = _model(sampling, spacing=100.0, n_theta=181)
+        for k in (1, 2, 3):
+            m.step_spectrum(0.1 * k, 0.1, _source(), spectrum(k))
+        if sampling == "adaptive":
+            m.wait()
+            sched = m._schedules["grid"]
+            evaluated = sched.last_step >= 1
+        runs[sampling] = m.result()
+    grid = m.params.grid
+    gx, gy = grid.points()
+    theta = np.degrees(emission_angle(np.array([0.0, 0.0, 300.0]), np.array([1.0, 0.0, 0.0]),
+                                      gx, gy, np.full(gx.size, 1.2))[0])
+    window = (m.params.sampling_angle * 180.0 / np.pi) + 2.0 * 180.0 / (181 - 1) + 1.0
+    assert np.all(evaluated[(theta > 100.5) & (theta < 119.5)])
+    assert not np.any(evaluated[(theta < 100.0 - window) | (theta > 120.0 + window)])
+    assert evaluated.mean() < 0.5
+    np.testing.assert_allclose(10.0 ** (runs["adaptive"]["SEL"] / 10.0),
+                               10.0 ** (runs["every_step"]["SEL"] / 10.0), rtol=1e-6)
 
 
 def test_jump_keeps_the_last_sample_before_it():
