@@ -215,8 +215,8 @@ class NoiseParameters:
         Largest change of emission angle (and of ln distance, and turn of the body axes)
         between two evaluations of a receiver [rad], 1e-3..0.2 (default 4 deg).
     sampling_level : float
-        Largest change of the source's A-weighted level at 1 m between two evaluations of a
-        receiver [dB], 0.01..3 (default 1).
+        Largest change of the source's A-weighted level at 1 m, at the emission angles the
+        receiver sees, between two evaluations of a receiver [dB], 0.01..3 (default 1).
     sampling_error : float
         Budget of the error of linear interpolation of the source's directivity between two
         evaluations of a receiver [dB], 0.001..1 (default 0.1): sets each receiver's angle
