@@ -635,6 +635,8 @@ class NoiseModel:
         self._final_since: float | None = None
         self._next_completion_check = -np.inf
         self._completion_witness: dict[int, np.ndarray] = {}
+        # the witnesses and their (LA_max, exposure) after the last joined step (_adaptive_job)
+        self._witness_values: dict[int, tuple[np.ndarray, ...]] = {}
         # advance(): the call kept for a merged emission step, and what the last step's
         # merging is measured against: (phase, final segment, method inputs, body axes)
         self._deferred = None
@@ -1074,10 +1076,11 @@ class NoiseModel:
             self._count_steps(phase_grid, phase_line, lines)
             clock = {which: sched.steps - 1 for which, sched in self._schedules.items()}
             job = functools.partial(self._adaptive_job, fused, t, dt, phase, phase_grid,
-                                    phase_line, la_grid, sweep, force, clock)
+                                    phase_line, la_grid, sweep, force, clock,
+                                    dict(self._completion_witness))
             if keep_levels or not self._grid_x.size:
                 self.wait()
-                stats = job()   # the step's levels are kept now
+                stats = self._joined(job())   # the step's levels are kept now
             else:
                 self._submit(job, len(self._LA_step_max))
                 return float("nan"), None
@@ -1104,12 +1107,14 @@ class NoiseModel:
             phase_line.steps += 1
 
     def _adaptive_job(self, make_inputs, t, dt, phase, phase_grid, phase_line, la_grid, sweep,
-                      force, clock):
+                      force, clock, witnesses):
         """The kernel's part of an adaptive step (on the kernel thread, Concurrency below):
         the step's compiled inputs (``make_inputs()``, :meth:`_compiled_inputs`), the catch-up
-        of a jump, the grid and the receiver lines; returns the grid call's stats.  ``clock``:
-        the step's index in each schedule ("grid", "line"), taken when it was recorded (later
-        steps may be recorded before the job runs)."""
+        of a jump, the grid and the receiver lines; returns the grid call's stats and the
+        (LA_max, exposure) of the completion test's ``witnesses`` (index arrays per check,
+        :meth:`_check_completion`) after the step.  ``clock``: the step's index in each
+        schedule ("grid", "line"), taken when it was recorded (later steps may be recorded
+        before the job runs)."""
         fused = make_inputs()[0]
         lines = bool(self.params.receiver_lines)
         previous = self._last_inputs
@@ -1135,7 +1140,10 @@ class NoiseModel:
             calls.append(self._adaptive_call("line", fused, t, dt, phase_line, np.empty(0),
                                              sweep, force, clock_index=clock["line"]))
         self._last_inputs = (fused, float(t), float(dt), phase)
-        return self._run_calls(calls)
+        stats = self._run_calls(calls)
+        grids = (self._grid_metrics, self._line_metrics)
+        return stats, {which: (idx, grids[which].LA_max[idx], grids[which].exposure[idx])
+                       for which, idx in witnesses.items()}
 
     # Concurrency.  With adaptive receiver sampling the kernel's part of a step runs on two
     # more threads while this one goes on with the observers, the co-simulation with the
@@ -1150,7 +1158,8 @@ class NoiseModel:
     # on the tables), and a step that keeps its tables (the level segment) hands the table
     # thread nothing.  Each thread takes its work in order.  Up to KERNEL_QUEUE steps' calls
     # are queued, in order: a step joins the older ones before it touches an accumulator, and
-    # the completion test, result(), finish(), wait(), pickling and the public grid
+    # the completion test (once its witnesses pass on the values a joined step's job kept:
+    # _check_completion), result(), finish(), wait(), pickling and the public grid
     # properties join them all first (a joined step's tables are built).  While the last
     # queued step may still run, this thread only records the new step in the schedules (a
     # new index of their running sums; the job took its own index when its step was
@@ -1187,11 +1196,18 @@ class NoiseModel:
         while len(self._pending) > keep:
             future, step_index = self._pending.pop(0)
             try:
-                stats = future.result()   # raises what the calls raised
+                stats = self._joined(future.result())   # raises what the calls raised
             except BaseException:
                 self._pending = []   # later steps' calls are not run (_run_job)
                 raise
             self._LA_step_max[step_index] = float(stats[0])
+
+    def _joined(self, result):
+        """The stats of a joined step's :meth:`_adaptive_job` result, its witness values
+        kept for the completion test."""
+        stats, witness_values = result
+        self._witness_values = witness_values
+        return stats
 
     def wait(self) -> None:
         """Join the compiled calls still running (Concurrency, above): afterwards every grid
@@ -1352,7 +1368,6 @@ class NoiseModel:
         if speed <= 0.0 or not footprint_completion.receding(
                 self._corners[0], self._corners[1], source.x, source.y, source.vx, source.vy):
             return
-        self.wait()   # the grid's accumulators and the step's propagation table are read below
         if table_p is None:
             table_p = self._table_cache[2]()   # the one the step used (_propagation_table)
         p = self.params
@@ -1364,24 +1379,36 @@ class NoiseModel:
         checks = [(self._grid_x, self._grid_y, self._grid_metrics)]
         if p.receiver_lines:
             checks.append((self._line_points[0], self._line_points[1], self._line_metrics))
-        # the receivers that failed the last test are tested first: while one of them still
-        # fails, the footprint is incomplete without testing the others
-        for which, (gx, gy, gm) in enumerate(checks):
+
+        def margin(which, idx, la_max, exposure):
+            gx, gy, _ = checks[which]
+            x, y = (gx, gy) if idx is None else (gx[idx], gy[idx])
+            theta_lo = footprint_completion.future_angle_bound(
+                x, y, p.receiver_height, source.position, axis, source.velocity)
+            d = np.hypot(x.astype(float) - source.x, y.astype(float) - source.y)
+            la_ub, tail = bound.at(theta_lo, d)
+            return footprint_completion.incompleteness(la_ub, tail, la_max, exposure,
+                                                       p.lowest_level, p.sel_tolerance)
+
+        # the receivers that failed the last test (the witnesses) are tested first: while
+        # one of them still fails, the footprint is incomplete without testing the others.
+        # First with their accumulators after the last joined step (kept by its job): a
+        # receiver incomplete there may be complete now, but never the other way round
+        # (LA_max and exposure only grow), so the test goes on to the present state only
+        # when none fails there, and the steps still running are joined only then
+        for which, (idx, la_max, exposure) in self._witness_values.items():
+            if np.any(margin(which, idx, la_max, exposure) >= 0.0):
+                return
+        self.wait()   # the grid's accumulators are read below
+        for which, (_, _, gm) in enumerate(checks):
             witness = self._completion_witness.get(which)
             for idx in ((witness, None) if witness is not None else (None,)):
-                x, y = (gx, gy) if idx is None else (gx[idx], gy[idx])
-                theta_lo = footprint_completion.future_angle_bound(
-                    x, y, p.receiver_height, source.position, axis, source.velocity)
-                d = np.hypot(x.astype(float) - source.x, y.astype(float) - source.y)
-                la_ub, tail = bound.at(theta_lo, d)
                 sel = (slice(None) if idx is None else idx)
-                margin = footprint_completion.incompleteness(
-                    la_ub, tail, gm.LA_max[sel], gm.exposure[sel], p.lowest_level,
-                    p.sel_tolerance)
-                failing = np.flatnonzero(margin >= 0.0)
+                m = margin(which, idx, gm.LA_max[sel], gm.exposure[sel])
+                failing = np.flatnonzero(m >= 0.0)
                 if failing.size:
                     if idx is None:
-                        keep = failing[np.argsort(margin[failing])[-COMPLETION_WITNESSES:]]
+                        keep = failing[np.argsort(m[failing])[-COMPLETION_WITNESSES:]]
                         self._completion_witness[which] = keep
                     return
         self.footprint_complete = True

@@ -123,6 +123,37 @@ def test_completion_is_never_early():
     assert done[1] < GRID.x_max + 15000.0
 
 
+def test_completion_joins_the_kernel_only_when_the_witnesses_pass():
+    """The completion test tests its witnesses first on their accumulators after the last
+    joined step and joins the steps still running only when none of them fails there:
+    the same completion time and grids, to the bit, as joining before every test (the
+    witnesses incomplete on older accumulators are incomplete now or complete one test
+    later, never complete early: LA_max and exposure only grow), with fewer joins."""
+    p = NoiseParameters(grid=GRID, f_min=100.0, f_max=5000.0, n_sub=2)
+    joins = {"stale first": 0, "join first": 0}
+
+    def run(key):
+        model = NoiseModel(p)
+        wait = model.wait
+
+        def counted():
+            import inspect
+            if inspect.stack()[1].function == "_check_completion":
+                joins[key] += 1
+            wait()
+        model.wait = counted
+        if key == "join first":   # the witnesses' values never kept: every test joins first
+            model._joined = lambda result: result[0]
+        done = fly_level(model, 160.0)
+        return done, model.grid_metrics.LA_max.copy(), model.grid_metrics.SEL.copy()
+
+    stale, joined = run("stale first"), run("join first")
+    assert stale[0] == joined[0] and stale[0] is not None
+    np.testing.assert_array_equal(stale[1], joined[1])
+    np.testing.assert_array_equal(stale[2], joined[2])
+    assert joins["stale first"] < joins["join first"]
+
+
 def test_completion_waits_for_the_final_segment():
     """No completion outside the final segment, however far the aircraft has flown."""
     model = NoiseModel(NoiseParameters(grid=GRID, f_min=100.0, f_max=5000.0, n_sub=2))
