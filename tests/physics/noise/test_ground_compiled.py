@@ -22,34 +22,32 @@ from enoise.noise.ground_reflection import ground_effect_factor, ground_effect_f
 
 
 @njit
-def _faddeeva_array(z):
+def _at_points(fn, z):
+    """fn (a compiled function of one complex) at every point of z."""
     out = np.empty_like(z)
     for i in range(z.size):
-        out[i] = faddeeva(z[i])
+        out[i] = fn(z[i])
     return out
+
+
+def _plane_points(seed):
+    """200,000 points of the complex plane, |z| 1e-3 .. 5000, Im z > -5 (below it
+    exp(-z^2) overflows for large |z| in the compiled and the reference forms)."""
+    rng = np.random.default_rng(seed)
+    r = 10.0 ** rng.uniform(-3.0, 3.7, 200_000)
+    angle = rng.uniform(-0.45 * np.pi, 1.45 * np.pi, r.size)
+    z = r * np.exp(1j * angle)
+    return z[z.imag > -5.0]
 
 
 def test_faddeeva_matches_scipy_over_the_plane():
     """w(z) against scipy.special.wofz on 200,000 points of the plane and at the boundaries
     of its three forms (|z| = 8 and 20): relative error below 1e-12."""
-    rng = np.random.default_rng(7)
-    r = 10.0 ** rng.uniform(-3.0, 3.7, 200_000)
-    angle = rng.uniform(-0.45 * np.pi, 1.45 * np.pi, r.size)
-    z = r * np.exp(1j * angle)
-    z = z[z.imag > -5.0]          # below, exp(-z^2) overflows for large |z| in both
-    z = np.concatenate([z, [0.0j, 1e-9 + 0j, 20.0 + 0j, 20j, -20j + 0.1, 19.999 + 0.3j,
+    z = np.concatenate([_plane_points(7), [0.0j, 1e-9 + 0j, 20.0 + 0j, 20j, -20j + 0.1, 19.999 + 0.3j,
                             8.0 + 0j, 8j, -8j + 0.1, 7.999 + 0.01j, -8.0 + 1e-3j]])
     reference = special.wofz(z)
-    relative = np.abs(_faddeeva_array(z) - reference) / np.abs(reference)
+    relative = np.abs(_at_points(faddeeva, z) - reference) / np.abs(reference)
     assert relative.max() < 1e-12, relative.max()
-
-
-@njit
-def _boundary_array(w):
-    out = np.empty_like(w)
-    for i in range(w.size):
-        out[i] = boundary_loss_factor(w[i])
-    return out
 
 
 def _boundary_continued_fraction(w, terms=400):
@@ -68,13 +66,8 @@ def test_boundary_loss_factor_against_references():
     400 terms agree to the bit on these points), relative error below 1e-12.  Elsewhere
     (from faddeeva): against the same formula with scipy.special.wofz, error below
     1e-12 max(1, |F|) (where |F| < 1 the leading 1 cancels in both, F ~ -1 / (2 w^2))."""
-    rng = np.random.default_rng(11)
-    r = 10.0 ** rng.uniform(-3.0, 3.7, 200_000)
-    angle = rng.uniform(-0.45 * np.pi, 1.45 * np.pi, r.size)
-    w = r * np.exp(1j * angle)
-    w = w[w.imag > -5.0]          # below, exp(-w^2) overflows for large |w| in both
-    w = np.concatenate([w, [8.0 + 1e-12j, 8j, 7.999 + 0.01j, 20.0 + 1e-9j, 20j, 19.999 + 0.3j]])
-    compiled = _boundary_array(w)
+    w = np.concatenate([_plane_points(11), [8.0 + 1e-12j, 8j, 7.999 + 0.01j, 20.0 + 1e-9j, 20j, 19.999 + 0.3j]])
+    compiled = _at_points(boundary_loss_factor, w)
     series = (w.imag > 0.0) & (np.abs(w) >= 8.0)
     reference = _boundary_continued_fraction(w[series])
     assert (np.abs(compiled[series] - reference) / np.abs(reference)).max() < 1e-12
