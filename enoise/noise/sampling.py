@@ -166,8 +166,9 @@ class StepSweep:
         node_change = np.lib.stride_tricks.sliding_window_view(padded, 2 * window + 1).max(axis=1)
         self._axes = tuple(np.array(a, dtype=float) for a in axes)
         self._level, self._power = level, power
-        return (speed * dt, beta, float(np.max(change, initial=0.0)) / self.level_step,
-                self._inverse, node_change / self.level_step)
+        node_sweep = node_change / self.level_step
+        # the largest over the nodes: the tiles' bound of every receiver's (compiled.py)
+        return speed * dt, beta, float(node_sweep.max()), self._inverse, node_sweep
 
     def node_window(self, dtheta: float) -> int:
         """Nodes each side of a node over which dL(theta) takes the largest change
